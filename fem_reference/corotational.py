@@ -1,0 +1,196 @@
+"""Planar corotational Euler-Bernoulli element (Crisfield 1991, Battini & Pacoste 2002).
+
+Nodes carry absolute (x, y, theta), theta the absolute angle of the section's
+tangent. The chord angle beta of each element is tracked relative to its last
+converged value, beta = beta_ref + wrap(atan2(dy, dx) - beta_ref), so that it
+never jumps by 2 pi however many turns the element makes. Local deformations:
+elongation u = (l^2 - L0^2)/(l + L0) (no cancellation for tiny strains), end
+rotations theta_i - beta. The local element is a linear Euler-Bernoulli beam:
+eps0 = u / L0 and kappa(x) = B1(x) th1 + B2(x) th2 (Hermite curvature),
+fibre strain eps = eps0 - y kappa. Its section resultants (N, Mk = -int sigma y dA)
+are integrated at Gauss-Lobatto sections along the element.
+
+Global force f = B^T f_l, tangent K = B^T k_l B + N/l z z^T + (m1 + m2)/l^2 (r z^T + z r^T)
+with r = [-c, -s, 0, c, s, 0], z = [s, -c, 0, -s, c, 0].
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .material import return_map
+
+
+@njit(cache=True)
+def _wrap(a):
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+@njit(cache=True)
+def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
+                   elem_EA, elem_EI, elem_E, elem_H, elem_sy, elem_fibres,
+                   fib_y, fib_A, eps_p_n,
+                   eps_p_trial, sec_eps0, sec_kappa, sec_M, beta_out,
+                   f, band, dof_free, bw, scale, want_tangent, energies):
+    """Internal force into f (all DOFs, zeroed here) and scale * tangent added into
+    the band matrix band[i, j - i + bw] over free DOFs (dof_free[d] = -1 if fixed).
+
+    energies[0] = elastic strain energy, energies[1] = plastic work of this trial
+    relative to the committed plastic strains, int sigma_trial d eps_p (backward
+    Euler, consistent with the return map).
+    """
+    ne = elem_dofs.shape[0]
+    nq = B1.shape[1]
+    nf = fib_y.shape[1]
+    f[:] = 0.0
+    e_el = 0.0
+    w_pl = 0.0
+    BT = np.zeros((6, 3))
+    kl = np.zeros((3, 3))
+    fl = np.zeros(3)
+    Kg = np.zeros((6, 6))
+    fg = np.zeros(6)
+    for e in range(ne):
+        d = elem_dofs[e]
+        dx = q[d[3]] - q[d[0]]
+        dy = q[d[4]] - q[d[1]]
+        ln = math.sqrt(dx * dx + dy * dy)
+        c = dx / ln
+        s = dy / ln
+        beta = beta_ref[e] + _wrap(math.atan2(dy, dx) - beta_ref[e])
+        beta_out[e] = beta
+        L = L0[e]
+        u = (ln * ln - L * L) / (ln + L)
+        th1 = q[d[2]] - beta
+        th2 = q[d[5]] - beta
+        eps0 = u / L
+        fl[:] = 0.0
+        kl[:, :] = 0.0
+        EA = elem_EA[e]
+        EI = elem_EI[e]
+        for k in range(nq):
+            b1 = B1[e, k]
+            b2 = B2[e, k]
+            wq = secw[e, k]
+            kap = b1 * th1 + b2 * th2
+            sec_eps0[e, k] = eps0
+            sec_kappa[e, k] = kap
+            if elem_fibres[e]:
+                E = elem_E[e]
+                H = elem_H[e]
+                sy = elem_sy[e]
+                N = 0.0
+                Mk = 0.0
+                D00 = 0.0
+                D01 = 0.0
+                D11 = 0.0
+                for j in range(nf):
+                    y = fib_y[e, j]
+                    A = fib_A[e, j]
+                    eps = eps0 - y * kap
+                    sig, ep, Et = return_map(eps, eps_p_n[e, k, j], E, H, sy)
+                    eps_p_trial[e, k, j] = ep
+                    N += sig * A
+                    Mk -= sig * y * A
+                    D00 += Et * A
+                    D01 -= Et * y * A
+                    D11 += Et * y * y * A
+                    e_el += wq * A * 0.5 * sig * sig / E
+                    w_pl += wq * A * sig * (ep - eps_p_n[e, k, j])
+            else:
+                N = EA * eps0
+                Mk = EI * kap
+                D00 = EA
+                D01 = 0.0
+                D11 = EI
+                e_el += wq * 0.5 * (EA * eps0 * eps0 + EI * kap * kap)
+            sec_M[e, k] = -Mk
+            # generalised strains (eps0, kappa) = [[1/L, 0, 0], [0, b1, b2]] (u, th1, th2)
+            fl[0] += wq * N / L
+            fl[1] += wq * Mk * b1
+            fl[2] += wq * Mk * b2
+            if want_tangent:
+                kl[0, 0] += wq * D00 / (L * L)
+                kl[0, 1] += wq * D01 * b1 / L
+                kl[0, 2] += wq * D01 * b2 / L
+                kl[1, 1] += wq * D11 * b1 * b1
+                kl[1, 2] += wq * D11 * b1 * b2
+                kl[2, 2] += wq * D11 * b2 * b2
+        # B = [r; e3 - z/l; e6 - z/l]
+        r0, r1, r3, r4 = -c, -s, c, s
+        z0, z1, z3, z4 = s, -c, -s, c
+        BT[:, :] = 0.0
+        BT[0, 0] = r0
+        BT[1, 0] = r1
+        BT[3, 0] = r3
+        BT[4, 0] = r4
+        for col in range(1, 3):
+            BT[0, col] = -z0 / ln
+            BT[1, col] = -z1 / ln
+            BT[3, col] = -z3 / ln
+            BT[4, col] = -z4 / ln
+        BT[2, 1] = 1.0
+        BT[5, 2] = 1.0
+        for a in range(6):
+            fg[a] = BT[a, 0] * fl[0] + BT[a, 1] * fl[1] + BT[a, 2] * fl[2]
+            f[d[a]] += fg[a]
+        if want_tangent:
+            kl[1, 0] = kl[0, 1]
+            kl[2, 0] = kl[0, 2]
+            kl[2, 1] = kl[1, 2]
+            rv = np.array([r0, r1, 0.0, r3, r4, 0.0])
+            zv = np.array([z0, z1, 0.0, z3, z4, 0.0])
+            gN = fl[0] / ln
+            gM = (fl[1] + fl[2]) / (ln * ln)
+            for a in range(6):
+                for b in range(6):
+                    acc = 0.0
+                    for i in range(3):
+                        tmp = 0.0
+                        for j in range(3):
+                            tmp += kl[i, j] * BT[b, j]
+                        acc += BT[a, i] * tmp
+                    Kg[a, b] = acc + gN * zv[a] * zv[b] + gM * (rv[a] * zv[b] + zv[a] * rv[b])
+            for a in range(6):
+                fa = dof_free[d[a]]
+                if fa < 0:
+                    continue
+                for b in range(6):
+                    fb = dof_free[d[b]]
+                    if fb < 0:
+                        continue
+                    band[fa, fb - fa + bw] += scale * Kg[a, b]
+    energies[0] = e_el
+    energies[1] = w_pl
+
+
+@njit(cache=True)
+def band_solve(band, bw, rhs):
+    """In-place LU without pivoting of a band matrix band[i, j - i + bw], then solves.
+
+    The iteration matrix M + c K is dominated by its positive diagonal, so
+    pivoting is not needed; a zero or non-finite pivot is reported as False.
+    """
+    n = band.shape[0]
+    for k in range(n):
+        piv = band[k, bw]
+        if not (abs(piv) > 0.0) or not math.isfinite(piv):
+            return False
+        iend = min(n, k + bw + 1)
+        for i in range(k + 1, iend):
+            lik = band[i, k - i + bw] / piv
+            if lik == 0.0:
+                continue
+            band[i, k - i + bw] = lik
+            for j in range(k + 1, iend):
+                band[i, j - i + bw] -= lik * band[k, j - k + bw]
+            rhs[i] -= lik * rhs[k]
+    for k in range(n - 1, -1, -1):
+        acc = rhs[k]
+        jend = min(n, k + bw + 1)
+        for j in range(k + 1, jend):
+            acc -= band[k, j - k + bw] * rhs[j]
+        rhs[k] = acc / band[k, bw]
+    return True

@@ -1,0 +1,100 @@
+"""The quantities of MODEL.md section 4, read off the discrete state.
+
+theta: chord angle tip - root, unwrapped by tracking it from the last accepted
+value; omega from nodal velocities; w_mid: deflection of the material point
+x = l/2 from the chord; M_mid = int sigma y dA at x = l/2 (elastic M = -E I u2'');
+probe fibres at (l/2, -h/2) and (l/2, +h/2) run the same return map on the
+strain there and add no force.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .material import return_map
+
+
+def wrap(a):
+    return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+class MidspanProbes:
+    def __init__(self, model):
+        self.model = model
+        nb = len(model.system.beams)
+        self.sections = []
+        self.w_element = []
+        for b, beam in enumerate(model.system.beams):
+            sl = slice(b * model.n_el_beam, (b + 1) * model.n_el_beam)
+            xs = model.sec_x[sl]
+            tol = 1e-9 * beam.length
+            hits = np.argwhere(np.abs(xs - 0.5 * beam.length) <= tol)
+            if hits.size == 0:
+                raise ValueError(
+                    "no section sits at x = l/2: use an even number of elements per beam "
+                    "(or an odd section_points with an odd element count)")
+            self.sections.append([(b * model.n_el_beam + int(e), int(k)) for e, k in hits])
+            x_nodes = model.node_x[b]
+            e_loc = int(np.clip(np.searchsorted(x_nodes, 0.5 * beam.length) - 1, 0, model.n_el_beam - 1))
+            xi = (0.5 * beam.length - x_nodes[e_loc]) / (x_nodes[e_loc + 1] - x_nodes[e_loc])
+            self.w_element.append((b * model.n_el_beam + e_loc, xi))
+        self.chord_ref = np.array(model.initial_angles, float)
+        self.eps_p_bot = np.zeros(nb)
+        self.eps_p_top = np.zeros(nb)
+
+    def chord(self, q, v, b):
+        nd = self.model.node_dofs[b]
+        r0, r1 = q[nd[0, :2]], q[nd[-1, :2]]
+        d = r1 - r0
+        dv = v[nd[-1, :2]] - v[nd[0, :2]]
+        theta = self.chord_ref[b] + wrap(math.atan2(d[1], d[0]) - self.chord_ref[b])
+        omega = (d[0] * dv[1] - d[1] * dv[0]) / (d @ d)
+        return theta, omega, r0, d
+
+    def midspan_deflection(self, q, b, r0, chord_angle):
+        m = self.model
+        e, xi = self.w_element[b]
+        dofs = m.elem_dofs[e]
+        p1, p2 = q[dofs[:2]], q[dofs[3:5]]
+        beta = m.beta_trial[e]
+        th1, th2 = q[dofs[2]] - beta, q[dofs[5]] - beta
+        L = m.L0[e]
+        w_loc = L * ((xi - 2 * xi ** 2 + xi ** 3) * th1 + (xi ** 3 - xi ** 2) * th2)
+        n_e = np.array([-math.sin(beta), math.cos(beta)])
+        r = p1 + xi * (p2 - p1) + w_loc * n_e
+        n_c = np.array([-math.sin(chord_angle), math.cos(chord_angle)])
+        return float((r - r0) @ n_c)
+
+    def section_state(self, b):
+        m = self.model
+        secs = self.sections[b]
+        eps0 = np.mean([m.sec_eps0[e, k] for e, k in secs])
+        kap = np.mean([m.sec_kappa[e, k] for e, k in secs])
+        M = np.mean([m.sec_M[e, k] for e, k in secs])
+        return eps0, kap, M
+
+    def accept(self, q, v):
+        """Called once per accepted step: advances chord tracking and probe fibres.
+        Returns per-beam tuples (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top)."""
+        m = self.model
+        out = []
+        for b, beam in enumerate(m.system.beams):
+            theta, omega, r0, _ = self.chord(q, v, b)
+            self.chord_ref[b] = theta
+            w = self.midspan_deflection(q, b, r0, theta)
+            eps0, kap, M = self.section_state(b)
+            if m.elem_fibres[b * m.n_el_beam]:
+                E, H, sy = beam.youngs_modulus, beam.hardening_modulus, beam.yield_stress
+                half = 0.5 * beam.height
+                _, self.eps_p_bot[b], _ = return_map(eps0 + half * kap, self.eps_p_bot[b], E, H, sy)
+                _, self.eps_p_top[b], _ = return_map(eps0 - half * kap, self.eps_p_top[b], E, H, sy)
+            out.append((theta, omega, w, M, self.eps_p_bot[b], self.eps_p_top[b]))
+        return out
+
+
+def column_names(n_beams):
+    names = []
+    for i in range(1, n_beams + 1):
+        names += [f"theta_{i}", f"omega_{i}", f"w_mid_{i}", f"M_mid_{i}", f"eps_p_bot_{i}", f"eps_p_top_{i}"]
+    return names + ["E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"]

@@ -1,0 +1,125 @@
+"""Static equilibrium f_int(q) = lambda F_ref (gravity + end loads), load-stepped Newton.
+
+Load control steps lambda from 0 to load_factor; displacement control instead
+prescribes one DOF (a beam end's x, y or theta) in equal steps and solves for
+lambda with the bordered Newton update (passes limit points of the load). The
+plastic history and chord angles are committed after each converged step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .api import FEOptions, System
+from .assembly import Model
+from .corotational import band_solve
+
+
+@dataclass
+class StaticResult:
+    converged: bool
+    status: str
+    load_factor: float
+    q: np.ndarray
+    points: list                     # per beam (n_nodes, 2) node coordinates
+    node_rotations: list             # per beam (n_nodes,) absolute tangent angles
+    section_x: np.ndarray            # (n_el, nq) material coordinate of each section
+    section_moment: np.ndarray       # (n_el, nq) int sigma y dA
+    section_curvature: np.ndarray    # (n_el, nq)
+    section_axial_strain: np.ndarray
+    eps_p: np.ndarray                # (n_el, nq, n_fibres)
+    fibre_y: np.ndarray
+    history: dict = field(default_factory=dict)   # per step: load factor, controlled value
+    model: object = None
+
+
+def _control_dof(model, control):
+    comp = {"x": 0, "y": 1, "theta": 2}[control.get("component", "theta")]
+    node = -1 if control.get("end", "tip") == "tip" else 0
+    dof = int(model.node_dofs[control.get("beam", 0)][node, comp])
+    if model.dof_free[dof] < 0:
+        raise ValueError("the controlled DOF is fixed by a joint")
+    return dof
+
+
+def static_solve(system: System, options: FEOptions = None, load_steps: int = 20,
+                 load_factor: float = 1.0, control: dict = None, time: float = 0.0,
+                 max_cuts: int = 10, record=None) -> StaticResult:
+    """control: None for load control, or dict(beam=i, end='tip'|'root',
+    component='x'|'y'|'theta', value=target) for displacement control.
+    record: optional callable(model, lam) after each converged step (for curves)."""
+    options = options or FEOptions()
+    model = Model(system, options)
+    ndof = model.ndof
+    free = model.free
+    f_ref = model.external_force(time)
+    q = model.q0.copy()
+    for dof, th, _, _ in model.prescribed_motion(time):
+        q[dof] = th
+    fscale = max(float(np.max(np.abs(f_ref))), 1e-300)
+    cdof = _control_dof(model, control) if control else None
+    c_row = model.dof_free[cdof] if control else None
+    u_start = q[cdof] if control else None
+    lam = 0.0
+    hist = {"load_factor": [0.0], "controlled": [u_start if control else 0.0]}
+    status, converged = "ok", True
+    s_done, ds = 0.0, 1.0 / load_steps
+    cuts = 0
+    model.evaluate(q, want_tangent=False)
+    while s_done < 1.0 - 1e-12:
+        ds = min(ds, 1.0 - s_done)
+        s_new = s_done + ds
+        q_try, lam_try = q.copy(), lam
+        if not control:
+            lam_try = load_factor * s_new
+        target = u_start + s_new * (control["value"] - u_start) if control else None
+        ok = False
+        for it in range(options.max_newton * 2):
+            f_int = model.evaluate(q_try, scale=1.0, want_tangent=True)
+            r = (f_int - lam_try * f_ref)[free]
+            if not np.all(np.isfinite(r)):
+                break
+            rn = float(np.max(np.abs(r)))
+            gap = (target - q_try[cdof]) if control else 0.0
+            if rn <= options.newton_atol + options.newton_rtol * fscale * max(abs(lam_try), 1.0) \
+                    and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
+                ok = True
+                break
+            band = model.band.copy()
+            a = -r.copy()
+            if not band_solve(model.band, model.bw, a):
+                break
+            if control:
+                b = f_ref[free].copy()
+                if not band_solve(band, model.bw, b):
+                    break
+                dlam = (gap - a[c_row]) / b[c_row]
+                dq = a + dlam * b
+                lam_try += dlam
+            else:
+                dq = a
+            q_try[free] += dq
+        if ok:
+            model.commit()
+            q, lam, s_done = q_try, lam_try, s_new
+            hist["load_factor"].append(lam)
+            hist["controlled"].append(q[cdof] if control else lam)
+            if record is not None:
+                record(model, lam)
+            ds = min(ds * 1.5, 1.0 / load_steps)
+        else:
+            cuts += 1
+            ds /= 2.0
+            if cuts > max_cuts or ds < 1e-6 / load_steps:
+                status = f"Newton failed at step fraction {s_done:.4g} (load factor {lam:.6g})"
+                converged = False
+                break
+    model.evaluate(q, want_tangent=False)
+    return StaticResult(
+        converged=converged, status=status, load_factor=lam, q=q,
+        points=[q[nd[:, :2]] for nd in model.node_dofs],
+        node_rotations=[q[nd[:, 2]] for nd in model.node_dofs],
+        section_x=model.sec_x.copy(), section_moment=model.sec_M.copy(),
+        section_curvature=model.sec_kappa.copy(), section_axial_strain=model.sec_eps0.copy(),
+        eps_p=model.eps_p.copy(), fibre_y=model.fib_y.copy(), history=hist, model=model)
