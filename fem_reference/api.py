@@ -105,8 +105,9 @@ class FEOptions:
     section_points: int = 3
     dt: float = 1e-4
     rho_inf: float = 0.9
-    newton_rtol: float = 1e-9
-    newton_atol: float = 1e-9
+    newton_rtol: float = 1e-10   # residual below atol + rtol * (heaviest nodal weight or load): converged
+    newton_atol: float = 1e-12
+    newton_dtol: float = 1e-11     # Newton correction (m, rad) below dtol * longest beam length: converged
     max_newton: int = 25
     max_step_cuts: int = 8
     plasticity: bool = True

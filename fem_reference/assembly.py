@@ -7,7 +7,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from .api import FEOptions, System
-from .corotational import internal_force
+from .corotational import ElementData, internal_force
 from .joints import number_dofs, rigid_initial_state
 from .mesh import beam_mesh, curvature_operators, lumped_node_weights
 from .section import fibre_layout
@@ -144,6 +144,14 @@ class Model:
         self.band = np.zeros((self.nfree, 2 * bw + 1))
         self.energies = np.zeros(2)
         self._no_band = np.zeros((1, 1))
+
+    def element_data(self):
+        """The arrays the compiled kernel reads, shared by reference with this model."""
+        return ElementData(self.elem_dofs, self.L0, self.beta_ref, self.B1, self.B2, self.secw,
+                           self.elem_EA, self.elem_EI, self.elem_E, self.elem_H, self.elem_sy,
+                           self.elem_fibres, self.fib_y, self.fib_A, self.eps_p, self.eps_p_trial,
+                           self.sec_eps0, self.sec_kappa, self.sec_M, self.beta_trial,
+                           self.dof_free, self.bw, self.energies)
 
     # ---- loads and prescribed motion -------------------------------------------------
     def external_force(self, t, load_factor=1.0, gravity_factor=1.0):

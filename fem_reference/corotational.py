@@ -16,6 +16,7 @@ with r = [-c, -s, 0, c, s, 0], z = [s, -c, 0, -s, c, 0].
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -26,6 +27,22 @@ from .material import return_map
 @njit(cache=True)
 def _wrap(a):
     return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+
+
+ElementData = namedtuple("ElementData", [
+    "elem_dofs", "L0", "beta_ref", "B1", "B2", "secw", "elem_EA", "elem_EI", "elem_E",
+    "elem_H", "elem_sy", "elem_fibres", "fib_y", "fib_A", "eps_p_n", "eps_p_trial",
+    "sec_eps0", "sec_kappa", "sec_M", "beta_out", "dof_free", "bw", "energies"])
+
+
+@njit(cache=True)
+def evaluate(data, q, scale, want_tangent, f, band):
+    internal_force(q, data.elem_dofs, data.L0, data.beta_ref, data.B1, data.B2, data.secw,
+                   data.elem_EA, data.elem_EI, data.elem_E, data.elem_H, data.elem_sy,
+                   data.elem_fibres, data.fib_y, data.fib_A, data.eps_p_n,
+                   data.eps_p_trial, data.sec_eps0, data.sec_kappa, data.sec_M,
+                   data.beta_out, f, band, data.dof_free, data.bw, scale, want_tangent,
+                   data.energies)
 
 
 @njit(cache=True)
@@ -52,6 +69,8 @@ def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
     fl = np.zeros(3)
     Kg = np.zeros((6, 6))
     fg = np.zeros(6)
+    rv = np.zeros(6)
+    zv = np.zeros(6)
     for e in range(ne):
         d = elem_dofs[e]
         dx = q[d[3]] - q[d[0]]
@@ -140,8 +159,8 @@ def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
             kl[1, 0] = kl[0, 1]
             kl[2, 0] = kl[0, 2]
             kl[2, 1] = kl[1, 2]
-            rv = np.array([r0, r1, 0.0, r3, r4, 0.0])
-            zv = np.array([z0, z1, 0.0, z3, z4, 0.0])
+            rv[0], rv[1], rv[3], rv[4] = r0, r1, r3, r4
+            zv[0], zv[1], zv[3], zv[4] = z0, z1, z3, z4
             gN = fl[0] / ln
             gM = (fl[1] + fl[2]) / (ln * ln)
             for a in range(6):
@@ -164,33 +183,3 @@ def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
                     band[fa, fb - fa + bw] += scale * Kg[a, b]
     energies[0] = e_el
     energies[1] = w_pl
-
-
-@njit(cache=True)
-def band_solve(band, bw, rhs):
-    """In-place LU without pivoting of a band matrix band[i, j - i + bw], then solves.
-
-    The iteration matrix M + c K is dominated by its positive diagonal, so
-    pivoting is not needed; a zero or non-finite pivot is reported as False.
-    """
-    n = band.shape[0]
-    for k in range(n):
-        piv = band[k, bw]
-        if not (abs(piv) > 0.0) or not math.isfinite(piv):
-            return False
-        iend = min(n, k + bw + 1)
-        for i in range(k + 1, iend):
-            lik = band[i, k - i + bw] / piv
-            if lik == 0.0:
-                continue
-            band[i, k - i + bw] = lik
-            for j in range(k + 1, iend):
-                band[i, j - i + bw] -= lik * band[k, j - k + bw]
-            rhs[i] -= lik * rhs[k]
-    for k in range(n - 1, -1, -1):
-        acc = rhs[k]
-        jend = min(n, k + bw + 1)
-        for j in range(k + 1, jend):
-            acc -= band[k, j - k + bw] * rhs[j]
-        rhs[k] = acc / band[k, bw]
-    return True

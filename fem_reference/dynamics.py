@@ -8,9 +8,10 @@ import numpy as np
 
 from .api import FEOptions, FEResult, System
 from .assembly import Model
-from .corotational import band_solve
+from .banded import band_solve
 from .energy import gravitational, kinetic
-from .integrator import AlphaParameters, State, step
+from .corotational import evaluate as element_evaluate
+from .integrator import AlphaParameters, State, newton_step
 from .outputs import MidspanProbes, column_names
 
 
@@ -87,7 +88,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     n_steps = max(1, int(round(duration / dt)))
     stride = max(1, int(round(output_interval / dt)))
     length_scale = max(b.length for b in system.beams)
-    increment_tol = 1e-13 * length_scale
+    increment_tol = options.newton_dtol * length_scale
 
     q0, v0 = model.q0.copy(), model.v0.copy()
     qdd0 = initial_acceleration(problem, q0, v0, 0.0)
@@ -145,16 +146,33 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     status, t_fail = "ok", None
     last_progress = wall0
     min_h = dt / 2.0 ** options.max_step_cuts
+    data = model.element_data()
+    am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
+    res_tol = options.newton_atol + options.newton_rtol * problem.scale
+    presc_dofs = np.array(prescribed_dofs, dtype=np.int64)
+    presc = np.zeros((3, len(prescribed_dofs)))
+    has_loads = bool(loaded)
+    f_ext_const = problem.f_ext(0.0).copy()
+    work = [np.zeros(model.ndof) for _ in range(5)]
+    rhs = np.zeros(model.nfree)
     try:
         for n in range(n_steps):
             t_target = (n + 1) * dt
             h = t_target - state.t
             while state.t < t_target - 1e-12 * dt:
                 h = min(h, t_target - state.t)
-                new, ok, its, rnorm = step(problem, state, h, params, options.newton_rtol,
-                                           options.newton_atol, options.max_newton, increment_tol)
+                t1 = state.t + h
+                f_ext = problem.f_ext(t1) if has_loads else f_ext_const
+                for k, (dof, th, dth, ddth) in enumerate(model.prescribed_motion(t1)):
+                    presc[:, k] = th, dth, ddth
+                q1, v1, qdd1, a1, f_int = work
+                code, its, rnorm = newton_step(
+                    element_evaluate, data, model.mass, model.free, state.q, state.v, state.qdd,
+                    state.a, h, am, af, gam, bet, f_ext, presc_dofs, presc[0], presc[1], presc[2],
+                    res_tol, increment_tol, options.max_newton, q1, v1, qdd1, a1, f_int,
+                    model.band, model.bw, rhs)
                 stats["newton_iterations"] += its
-                if not ok:
+                if code != 1:
                     stats["rejected_steps"] += 1
                     if h / 2.0 < min_h * (1 - 1e-9):
                         raise RuntimeError(
@@ -164,18 +182,21 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                     stats["step_cuts"] += 1
                     continue
                 stats["steps"] += 1
-                stats["max_newton_in_step"] = max(stats["max_newton_in_step"], its)
+                if its > stats["max_newton_in_step"]:
+                    stats["max_newton_in_step"] = its
+                model.f_int[:] = f_int
+                new = State(t1, q1.copy(), v1.copy(), qdd1.copy(), a1.copy())
                 model.commit()
                 E_plastic += float(model.energies[1])
-                F_new = ext_power_terms(new)
-                if F_new is not None:
+                if has_loads or prescribed_dofs:
+                    F_new = ext_power_terms(new)
                     W_ext += 0.5 * float((F_prev + F_new) @ (new.q - state.q))
-                F_prev = F_new
-                per_beam = probes.accept(new.q, new.v)
+                    F_prev = F_new
+                probes.update(new.q)
                 state = new
                 h = t_target - state.t
             if (n + 1) % stride == 0 or n == n_steps - 1:
-                record(state, per_beam)
+                record(state, probes.read(state.q, state.v))
             if progress is not None:
                 now = time.perf_counter()
                 if now - last_progress > 0.25:

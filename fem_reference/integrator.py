@@ -6,21 +6,23 @@ Arnold & Bruls (2007): the equations of motion hold exactly at t_{n+1},
     q_{n+1} = q_n + h v_n + h^2 (1/2 - beta) a_n + h^2 beta a_{n+1},
     v_{n+1} = v_n + h (1 - gamma) a_n + h gamma a_{n+1},
 
-so outputs (moments, energies) are evaluated at equilibrium states and the
-plastic history is committed from a state that satisfies the equations. Second
-order for any rho_inf in [0, 1]; rho_inf = 1 is the trapezoidal rule.
+so outputs (moments, energies) are read at states that satisfy the equations
+and the plastic history is committed from such a state. Second order for every
+rho_inf in [0, 1]; rho_inf = 1 is the trapezoidal rule (no dissipation).
 
-The integrator knows nothing of beams: it talks to a `problem` with
-    problem.mass (diagonal, all DOFs), problem.free (DOFs solved for),
-    problem.residual(q, qdd, t, c) -> residual on free DOFs, leaving M + c K factorisable,
-    problem.solve(rhs) -> correction (False on a singular matrix),
-    problem.impose(t, q, v, qdd) (prescribed DOFs), problem.scale (force scale for tolerances).
+The integrator knows nothing of beams. A problem supplies a compiled
+`evaluate(data, q, c, want_tangent, f_int, band)` that writes the internal force
+(all DOFs) and adds c * K over the free DOFs into a band matrix; the integrator
+adds the diagonal mass, solves, and iterates Newton on the true acceleration.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
+
+from .banded import band_solve
 
 
 @dataclass
@@ -53,39 +55,58 @@ class State:
         return State(self.t, self.q.copy(), self.v.copy(), self.qdd.copy(), self.a.copy())
 
 
-def step(problem, state: State, h: float, params: AlphaParameters, rtol: float, atol: float,
-         max_newton: int, increment_tol: float):
-    """One step from `state`; returns (new_state, converged, iterations, residual_norm)."""
-    am, af, gamma, beta = params.alpha_m, params.alpha_f, params.gamma, params.beta
-    t1 = state.t + h
-    free = problem.free
-    q_base = state.q + h * state.v + h * h * (0.5 - beta) * state.a
-    v_base = state.v + h * (1.0 - gamma) * state.a
-    a_const = (af * state.qdd - am * state.a) / (1.0 - am)
+@njit(cache=False)
+def newton_step(evaluate, data, mass, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
+                f_ext, presc_dofs, presc_q, presc_v, presc_a, res_tol, dtol, max_newton,
+                q, v, qdd, a, f_int, band, bw, rhs):
+    """One step from (q_n, v_n, qdd_n, a_n), result in (q, v, qdd, a).
+
+    Converged when the residual is below res_tol, or when the correction the
+    residual asks for moves no DOF by more than dtol: the state just evaluated is
+    then accepted as is, so the trial history left by `evaluate` belongs to it.
+    Returns (status, iterations, residual norm); status 1 ok, 0 no convergence,
+    -1 singular matrix or non-finite residual.
+    """
+    n = q_n.size
+    nfree = free.size
     a_fac = (1.0 - af) / (1.0 - am)
     c = h * h * beta * a_fac
-    qdd = state.qdd.copy()
-    q = np.empty_like(state.q)
-    v = np.empty_like(state.v)
-    a = np.empty_like(state.a)
-    rnorm = np.inf
-    final_pass = False
+    for i in range(n):
+        qdd[i] = qdd_n[i]
+    rn = np.inf
     for it in range(1, max_newton + 1):
-        np.add(a_const, a_fac * qdd, out=a)
-        np.add(q_base, (h * h * beta) * a, out=q)
-        np.add(v_base, (h * gamma) * a, out=v)
-        problem.impose(t1, q, v, qdd)
-        r = problem.residual(q, qdd, t1, c)
-        if not np.all(np.isfinite(r)):
-            return state, False, it, np.inf
-        rnorm = float(np.max(np.abs(r)))
-        if final_pass or rnorm <= atol + rtol * problem.scale:
-            return State(t1, q, v, qdd, a), True, it, rnorm
-        dqdd = problem.solve(r)
-        if dqdd is None:
-            return state, False, it, rnorm
-        qdd[free] -= dqdd
-        # a correction at round-off level: take it and accept after re-evaluating
-        if c * float(np.max(np.abs(dqdd))) <= increment_tol:
-            final_pass = True
-    return state, False, max_newton, rnorm
+        for i in range(n):
+            a[i] = (af * qdd_n[i] - am * a_n[i]) / (1.0 - am) + a_fac * qdd[i]
+            q[i] = q_n[i] + h * v_n[i] + h * h * ((0.5 - beta) * a_n[i] + beta * a[i])
+            v[i] = v_n[i] + h * ((1.0 - gamma) * a_n[i] + gamma * a[i])
+        for k in range(presc_dofs.size):
+            d = presc_dofs[k]
+            q[d] = presc_q[k]
+            v[d] = presc_v[k]
+            qdd[d] = presc_a[k]
+            a[d] = presc_a[k]
+        band[:, :] = 0.0
+        evaluate(data, q, c, True, f_int, band)
+        rn = 0.0
+        for i in range(nfree):
+            d = free[i]
+            r = mass[d] * qdd[d] + f_int[d] - f_ext[d]
+            rhs[i] = r
+            if not np.isfinite(r):
+                return -1, it, np.inf
+            if abs(r) > rn:
+                rn = abs(r)
+            band[i, bw] += mass[d]
+        if rn <= res_tol:
+            return 1, it, rn
+        if not band_solve(band, bw, rhs):
+            return -1, it, rn
+        dmax = 0.0
+        for i in range(nfree):
+            if abs(rhs[i]) > dmax:
+                dmax = abs(rhs[i])
+        if c * dmax <= dtol:
+            return 1, it, rn
+        for i in range(nfree):
+            qdd[free[i]] -= rhs[i]
+    return 0, max_newton, rn

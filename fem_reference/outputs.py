@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .material import return_map
 
@@ -48,7 +49,7 @@ class MidspanProbes:
         r0, r1 = q[nd[0, :2]], q[nd[-1, :2]]
         d = r1 - r0
         dv = v[nd[-1, :2]] - v[nd[0, :2]]
-        theta = self.chord_ref[b] + wrap(math.atan2(d[1], d[0]) - self.chord_ref[b])
+        theta = self.chord_ref[b] + wrap(math.atan2(d[1], d[0]) - self.chord_ref[b])  # = chord_ref after update
         omega = (d[0] * dv[1] - d[1] * dv[0]) / (d @ d)
         return theta, omega, r0, d
 
@@ -74,23 +75,69 @@ class MidspanProbes:
         M = np.mean([m.sec_M[e, k] for e, k in secs])
         return eps0, kap, M
 
-    def accept(self, q, v):
-        """Called once per accepted step: advances chord tracking and probe fibres.
-        Returns per-beam tuples (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top)."""
+    def _arrays(self):
+        m = self.model
+        nb = len(m.system.beams)
+        self._root = np.array([m.node_dofs[b][0, :2] for b in range(nb)], dtype=np.int64)
+        self._tip = np.array([m.node_dofs[b][-1, :2] for b in range(nb)], dtype=np.int64)
+        self._pe = np.zeros((nb, 2), dtype=np.int64)
+        self._pk = np.zeros((nb, 2), dtype=np.int64)
+        self._pn = np.zeros(nb, dtype=np.int64)
+        for b, secs in enumerate(self.sections):
+            secs = secs[:2]
+            self._pn[b] = len(secs)
+            for i, (e, k) in enumerate(secs):
+                self._pe[b, i], self._pk[b, i] = e, k
+        beams = m.system.beams
+        self._half = np.array([0.5 * bm.height for bm in beams])
+        self._E = np.array([bm.youngs_modulus for bm in beams])
+        self._H = np.array([bm.hardening_modulus for bm in beams])
+        self._sy = np.array([bm.yield_stress if bm.yield_stress is not None else np.inf for bm in beams])
+        self._plastic = np.array([bool(m.elem_fibres[b * m.n_el_beam]) for b in range(nb)])
+
+    def update(self, q):
+        """Once per accepted step: chord tracking and the probe fibres' return map."""
+        if not hasattr(self, "_root"):
+            self._arrays()
+        m = self.model
+        _update_kernel(q, self.chord_ref, self._root, self._tip, self._pe, self._pk, self._pn,
+                       m.sec_eps0, m.sec_kappa, self._half, self._E, self._H, self._sy,
+                       self._plastic, self.eps_p_bot, self.eps_p_top)
+
+    def read(self, q, v):
+        """Per-beam (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top) after update(q)."""
         m = self.model
         out = []
-        for b, beam in enumerate(m.system.beams):
+        for b in range(len(m.system.beams)):
             theta, omega, r0, _ = self.chord(q, v, b)
-            self.chord_ref[b] = theta
             w = self.midspan_deflection(q, b, r0, theta)
-            eps0, kap, M = self.section_state(b)
-            if m.elem_fibres[b * m.n_el_beam]:
-                E, H, sy = beam.youngs_modulus, beam.hardening_modulus, beam.yield_stress
-                half = 0.5 * beam.height
-                _, self.eps_p_bot[b], _ = return_map(eps0 + half * kap, self.eps_p_bot[b], E, H, sy)
-                _, self.eps_p_top[b], _ = return_map(eps0 - half * kap, self.eps_p_top[b], E, H, sy)
+            _, _, M = self.section_state(b)
             out.append((theta, omega, w, M, self.eps_p_bot[b], self.eps_p_top[b]))
         return out
+
+    def accept(self, q, v):
+        self.update(q)
+        return self.read(q, v)
+
+
+@njit(cache=True)
+def _update_kernel(q, chord_ref, root, tip, pe, pk, pn, sec_eps0, sec_kappa, half, E, H, sy,
+                   plastic, eps_p_bot, eps_p_top):
+    for b in range(chord_ref.size):
+        dx = q[tip[b, 0]] - q[root[b, 0]]
+        dy = q[tip[b, 1]] - q[root[b, 1]]
+        a = math.atan2(dy, dx) - chord_ref[b]
+        chord_ref[b] += a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+        if plastic[b]:
+            eps0 = 0.0
+            kap = 0.0
+            for i in range(pn[b]):
+                eps0 += sec_eps0[pe[b, i], pk[b, i]]
+                kap += sec_kappa[pe[b, i], pk[b, i]]
+            eps0 /= pn[b]
+            kap /= pn[b]
+            _, eps_p_bot[b], _ = return_map(eps0 + half[b] * kap, eps_p_bot[b], E[b], H[b], sy[b])
+            _, eps_p_top[b], _ = return_map(eps0 - half[b] * kap, eps_p_top[b], E[b], H[b], sy[b])
 
 
 def column_names(n_beams):

@@ -13,7 +13,7 @@ import numpy as np
 
 from .api import FEOptions, System
 from .assembly import Model
-from .corotational import band_solve
+from .banded import band_solve
 
 
 @dataclass
@@ -62,6 +62,7 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
     c_row = model.dof_free[cdof] if control else None
     u_start = q[cdof] if control else None
     lam = 0.0
+    length_scale = max(b.length for b in system.beams)
     hist = {"load_factor": [0.0], "controlled": [u_start if control else 0.0]}
     status, converged = "ok", True
     s_done, ds = 0.0, 1.0 / load_steps
@@ -89,6 +90,10 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
             band = model.band.copy()
             a = -r.copy()
             if not band_solve(model.band, model.bw, a):
+                break
+            small = float(np.max(np.abs(a))) <= options.newton_dtol * length_scale
+            if small and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
+                ok = True
                 break
             if control:
                 b = f_ref[free].copy()
