@@ -97,8 +97,8 @@ class FEOptions:
     rho_inf: spectral radius at infinite frequency of the generalised-alpha
     scheme; 0.9 damps the stiff axial and rotary modes that the sudden release
     excites while keeping second order accuracy; 1.0 is non-dissipative.
-    rotary_inertia: lump the section's rotary inertia rho I per node (Rayleigh
-    beam); without it the rotation DOFs carry no mass.
+    rotary_inertia: add the section's rotary inertia rho I, lumped per node
+    (Rayleigh beam). Off by default: the Euler-Bernoulli model of MODEL.md has none.
     """
     elements_per_beam: int = 20
     fibre_layers: int = 20
@@ -111,7 +111,7 @@ class FEOptions:
     max_newton: int = 25
     max_step_cuts: int = 8
     plasticity: bool = True
-    rotary_inertia: bool = True
+    rotary_inertia: bool = False
     keep_snapshots: bool = True
 
 

@@ -8,6 +8,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from .api import FEOptions, System
 from .corotational import ElementData, internal_force
+from .inertia import InertiaData, gauss_legendre_01, inertia_force
 from .joints import number_dofs, rigid_initial_state
 from .mesh import beam_mesh, curvature_operators, lumped_node_weights
 from .section import fibre_layout
@@ -46,8 +47,10 @@ class Model:
         self.elem_fibres = np.zeros(ne, dtype=np.bool_)
         self.fib_y = np.zeros((ne, nf))
         self.fib_A = np.zeros((ne, nf))
-        self.mass = np.zeros(ndof)
-        self.gravity_force = np.zeros(ndof)
+        self.mass = np.zeros(ndof)              # lumped translational mass (diagnostics only)
+        self.rot_mass = np.zeros(ndof)          # optional section rotary inertia rho I
+        self.elem_mu = np.zeros(ne)
+        self.gravity_force = np.zeros(ndof)     # lumped weights (force scale only)
         self.node_x = []
         g = np.asarray(system.gravity, float)
         for b, beam in enumerate(system.beams):
@@ -76,8 +79,9 @@ class Model:
             weights = lumped_node_weights(mesh)
             np.add.at(self.mass, nd[:, 0], mu * weights)
             np.add.at(self.mass, nd[:, 1], mu * weights)
+            self.elem_mu[sl] = mu
             if options.rotary_inertia:
-                np.add.at(self.mass, nd[:, 2], beam.density * beam.second_moment * weights)
+                np.add.at(self.rot_mass, nd[:, 2], beam.density * beam.second_moment * weights)
             np.add.at(self.gravity_force, nd[:, 0], mu * weights * g[0])
             np.add.at(self.gravity_force, nd[:, 1], mu * weights * g[1])
         self.translation_mass = self.mass.copy()
@@ -144,6 +148,12 @@ class Model:
         self.band = np.zeros((self.nfree, 2 * bw + 1))
         self.energies = np.zeros(2)
         self._no_band = np.zeros((1, 1))
+        # 4 Gauss points integrate the degree-6 products of the cubic field exactly
+        xg, wg = gauss_legendre_01(4)
+        self.gravity = g
+        self.inertia_energies = np.zeros(2)
+        self.idata = InertiaData(self.elem_dofs, self.L0, self.elem_mu, xg, wg, g, self.rot_mass,
+                                 self.beta_trial, self.inertia_energies)
 
     def element_data(self):
         """The arrays the compiled kernel reads, shared by reference with this model."""
@@ -187,6 +197,27 @@ class Model:
                        self.beta_trial, self.f_int, band, self.dof_free, self.bw, scale,
                        want_tangent, self.energies)
         return self.f_int
+
+    def inertia(self, q, v, qdd, f, band=None, want_energy=False):
+        """Adds inertia minus gravity into f; M into band if given. Needs evaluate(q) first
+        (it reads that evaluation's chord angles)."""
+        want = band is not None
+        inertia_force(self.idata, q, v, qdd, f, band if want else self._no_band, self.dof_free,
+                      self.bw, want, want_energy)
+
+    def gravity_load(self, q):
+        """Consistent gravity forces and moments at q (after evaluate(q))."""
+        f = np.zeros(self.ndof)
+        z = np.zeros(self.ndof)
+        self.inertia(q, z, z, f)
+        return -f
+
+    def energies_at(self, q, v):
+        """(kinetic, gravity potential -int mu g.r) at q, v; needs evaluate(q) first."""
+        f = np.zeros(self.ndof)
+        z = np.zeros(self.ndof)
+        self.inertia(q, v, z, f, want_energy=True)
+        return float(self.inertia_energies[0]), float(self.inertia_energies[1])
 
     def commit(self):
         """Accept the last evaluated state as the new history."""

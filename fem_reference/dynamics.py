@@ -9,69 +9,55 @@ import numpy as np
 from .api import FEOptions, FEResult, System
 from .assembly import Model
 from .banded import band_solve
-from .energy import gravitational, kinetic
-from .corotational import evaluate as element_evaluate
+from .problem import beam_residual
 from .integrator import AlphaParameters, State, newton_step
 from .outputs import MidspanProbes, column_names
 
 
 class BeamProblem:
-    """Adapter between the beam model and the integrator's problem protocol."""
+    """Loads, prescribed motion and the compiled residual of the beam model."""
 
-    def __init__(self, model: Model, load_factor=1.0):
+    def __init__(self, model: Model):
         self.model = model
-        self.mass = model.mass
         self.free = model.free
-        self.mass_free = model.mass[model.free]
-        self.load_factor = load_factor
+        self.pdata = (model.element_data(), model.idata)
         self._t_ext = None
         self._f_ext = None
-        g = float(np.linalg.norm(model.system.gravity))
-        # force scale for the residual test: the weight of the heaviest node, or
-        # the loads when there is no gravity
-        scale = float(np.max(np.abs(model.gravity_force))) if g > 0 else 0.0
+        # force scale for the residual test: the weight of the heaviest node, or the loads
+        scale = float(np.max(np.abs(model.gravity_force)))
         for _, pat in model.load_patterns:
             scale = max(scale, float(np.max(np.abs(pat))))
         self.scale = scale if scale > 0 else 1.0
 
     def f_ext(self, t):
+        """Nodal end loads at t (gravity is in the residual, consistent with the element)."""
         if t != self._t_ext:
-            self._f_ext = self.model.external_force(t, self.load_factor)
+            self._f_ext = self.model.external_force(t, gravity_factor=0.0)
             self._t_ext = t
         return self._f_ext
 
     def impose(self, t, q, v, qdd):
-        for dof, th, dth, ddth in self.model.prescribed_motion(t) if self.model.prescribed else ():
+        for dof, th, dth, ddth in self.model.prescribed_motion(t):
             q[dof], v[dof], qdd[dof] = th, dth, ddth
 
-    def residual(self, q, qdd, t, c):
-        m = self.model
-        f_int = m.evaluate(q, scale=c, want_tangent=True)
-        m.band[:, m.bw] += self.mass_free
-        r = self.mass * qdd + f_int - self.f_ext(t)
-        return r[self.free]
-
-    def full_residual(self, q, qdd, t):
-        return self.mass * qdd + self.model.f_int - self.f_ext(t)
-
-    def solve(self, rhs):
-        x = np.array(rhs, dtype=float)
-        if not band_solve(self.model.band, self.model.bw, x):
-            return None
-        return x
+    def full_residual(self, q, v, qdd, t):
+        f = np.zeros_like(q)
+        beam_residual(self.pdata, q, v, qdd, 0.0, f, self.model.band)
+        return f - self.f_ext(t)
 
 
 def initial_acceleration(problem, q, v, t):
-    """a0 = M^-1 (F_ext - F_int) at t = 0 (free DOFs; prescribed from their history)."""
+    """a0 = M^-1 (F_ext - F_int - velocity terms) at t = 0 (free DOFs; prescribed from their history)."""
     m = problem.model
     qdd = np.zeros_like(q)
     problem.impose(t, q, v, qdd)
-    f_int = m.evaluate(q, want_tangent=False)
-    r = problem.f_ext(t) - f_int
-    mf = problem.mass_free
-    if np.any(mf <= 0.0):
-        raise ValueError("massless free DOFs: enable rotary_inertia")
-    qdd[problem.free] = r[problem.free] / mf
+    f = np.zeros_like(q)
+    m.band[:] = 0.0
+    beam_residual(problem.pdata, q, v, qdd, 0.0, f, m.band)
+    rhs = (problem.f_ext(t) - f)[problem.free]
+    if not band_solve(m.band, m.bw, rhs):
+        raise ValueError("singular mass matrix")
+    qdd[problem.free] = rhs
     return qdd
 
 
@@ -95,6 +81,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     state = State(0.0, q0.copy(), v0.copy(), qdd0, qdd0.copy())
     # the initial evaluation fills the section buffers for the t = 0 outputs
     model.evaluate(state.q, want_tangent=False)
+    V0 = model.energies_at(state.q, state.v)[1]
 
     names = column_names(nb)
     rows, times = [], []
@@ -107,9 +94,10 @@ def simulate(system: System, duration: float, output_interval: float, options: F
 
     def record(state, per_beam):
         nonlocal E_mech0
-        Ek = kinetic(model.mass, state.v)
-        Eg = gravitational(model.gravity_force, state.q, model.q0)
-        Ee = float(model.energies[0])
+        e_el = float(model.energies[0])
+        Ek, V = model.energies_at(state.q, state.v)
+        Eg = V - V0
+        Ee = e_el
         Em = Ek + Eg + Ee + E_plastic
         if E_mech0 is None:
             E_mech0 = Em
@@ -133,7 +121,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
         for load, pat in loaded:
             vals.append(load.factor(state.t) * pat)
         if prescribed_dofs:
-            R = problem.full_residual(state.q, state.qdd, state.t)
+            R = problem.full_residual(state.q, state.v, state.qdd, state.t)
             pr = np.zeros_like(state.q)
             pr[prescribed_dofs] = R[prescribed_dofs]
             vals.append(pr)
@@ -146,7 +134,6 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     status, t_fail = "ok", None
     last_progress = wall0
     min_h = dt / 2.0 ** options.max_step_cuts
-    data = model.element_data()
     am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
     res_tol = options.newton_atol + options.newton_rtol * problem.scale
     presc_dofs = np.array(prescribed_dofs, dtype=np.int64)
@@ -167,7 +154,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                     presc[:, k] = th, dth, ddth
                 q1, v1, qdd1, a1, f_int = work
                 code, its, rnorm = newton_step(
-                    element_evaluate, data, model.mass, model.free, state.q, state.v, state.qdd,
+                    beam_residual, problem.pdata, model.free, state.q, state.v, state.qdd,
                     state.a, h, am, af, gam, bet, f_ext, presc_dofs, presc[0], presc[1], presc[2],
                     res_tol, increment_tol, options.max_newton, q1, v1, qdd1, a1, f_int,
                     model.band, model.bw, rhs)
@@ -184,7 +171,6 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                 stats["steps"] += 1
                 if its > stats["max_newton_in_step"]:
                     stats["max_newton_in_step"] = its
-                model.f_int[:] = f_int
                 new = State(t1, q1.copy(), v1.copy(), qdd1.copy(), a1.copy())
                 model.commit()
                 E_plastic += float(model.energies[1])
@@ -244,10 +230,11 @@ def describe(model, options, params):
                        if options.fibre_layers % 2 == 0 else "midpoint layers")) if any_plastic
                    else "closed-form elastic section (EA, EI)",
         "section_points": "%d Gauss-Lobatto points per element" % options.section_points,
-        "mass": "lumped translational mass in global coordinates (exact for rigid translation, "
-                "O(h^2) consistent with the distributed mass)"
-                + (", plus lumped section rotary inertia rho I per node (Rayleigh term, frame "
-                   "independent in 2D)" if options.rotary_inertia else ", no rotary inertia"),
+        "mass": "corotational consistent inertia (Le, Battini & Hjiaj 2011): linear axial and cubic "
+                "transverse field in the chord frame, exact d'Alembert force incl. gyroscopic terms; "
+                "rigid-body inertia exact, bending inertia cubic-consistent; gravity consistent with the "
+                "same field" + (", plus lumped section rotary inertia rho I" if options.rotary_inertia
+                                else "; no section rotary inertia (Euler-Bernoulli)"),
         "integrator": "generalised-alpha (Chung-Hulbert, Arnold-Bruls form), rho_inf = %g, "
                       "alpha_m = %.6g, alpha_f = %.6g, gamma = %.6g, beta = %.6g; a0 = M^-1 (F_ext - F_int)"
                       % (options.rho_inf, params.alpha_m, params.alpha_f, params.gamma, params.beta),

@@ -11,9 +11,10 @@ and the plastic history is committed from such a state. Second order for every
 rho_inf in [0, 1]; rho_inf = 1 is the trapezoidal rule (no dissipation).
 
 The integrator knows nothing of beams. A problem supplies a compiled
-`evaluate(data, q, c, want_tangent, f_int, band)` that writes the internal force
-(all DOFs) and adds c * K over the free DOFs into a band matrix; the integrator
-adds the diagonal mass, solves, and iterates Newton on the true acceleration.
+`residual(data, q, v, qdd, c, f, band)` that writes f = inertia + internal -
+configuration-dependent loads (all DOFs) and adds M + c K over the free DOFs into
+a band matrix; the integrator subtracts the nodal loads, solves, and iterates
+Newton on the true acceleration.
 """
 from __future__ import annotations
 
@@ -56,9 +57,9 @@ class State:
 
 
 @njit(cache=False)
-def newton_step(evaluate, data, mass, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
+def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
                 f_ext, presc_dofs, presc_q, presc_v, presc_a, res_tol, dtol, max_newton,
-                q, v, qdd, a, f_int, band, bw, rhs):
+                q, v, qdd, a, f_res, band, bw, rhs):
     """One step from (q_n, v_n, qdd_n, a_n), result in (q, v, qdd, a).
 
     Converged when the residual is below res_tol, or when the correction the
@@ -86,17 +87,16 @@ def newton_step(evaluate, data, mass, free, q_n, v_n, qdd_n, a_n, h, am, af, gam
             qdd[d] = presc_a[k]
             a[d] = presc_a[k]
         band[:, :] = 0.0
-        evaluate(data, q, c, True, f_int, band)
+        residual(data, q, v, qdd, c, f_res, band)
         rn = 0.0
         for i in range(nfree):
             d = free[i]
-            r = mass[d] * qdd[d] + f_int[d] - f_ext[d]
+            r = f_res[d] - f_ext[d]
             rhs[i] = r
             if not np.isfinite(r):
                 return -1, it, np.inf
             if abs(r) > rn:
                 rn = abs(r)
-            band[i, bw] += mass[d]
         if rn <= res_tol:
             return 1, it, rn
         if not band_solve(band, bw, rhs):
