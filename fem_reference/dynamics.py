@@ -9,8 +9,8 @@ import numpy as np
 from .api import FEOptions, FEResult, System
 from .assembly import Model
 from .banded import band_solve
-from .problem import beam_residual
-from .integrator import AlphaParameters, State, newton_step
+from .problem import beam_accept, beam_residual
+from .integrator import AlphaParameters, integrate_steps
 from .outputs import MidspanProbes, column_names
 
 
@@ -63,152 +63,174 @@ def initial_acceleration(problem, q, v, t):
 
 def simulate(system: System, duration: float, output_interval: float, options: FEOptions = None,
              progress=None, raise_on_failure: bool = False) -> FEResult:
+    """Time history of the system from its rigid initial state.
+
+    Steps of options.dt run in compiled chunks between output times; a step whose
+    Newton iteration fails is retried as 2, 4, ... sub-steps (up to max_step_cuts
+    halvings). A failure that persists ends the run: the result keeps everything up to
+    the last converged step, status says when and why (raise_on_failure=True raises
+    SimulationError carrying it as .result instead)."""
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)
     problem = BeamProblem(model)
     params = AlphaParameters.from_rho_inf(options.rho_inf)
     probes = MidspanProbes(model)
+    problem.pdata = (model.element_data(), model.idata, probes.data)
     nb = len(system.beams)
     dt = float(options.dt)
     n_steps = max(1, int(round(duration / dt)))
     stride = max(1, int(round(output_interval / dt)))
     length_scale = max(b.length for b in system.beams)
     increment_tol = options.newton_dtol * length_scale
+    am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
+    res_tol = options.newton_atol + options.newton_rtol * problem.scale
 
-    q0, v0 = model.q0.copy(), model.v0.copy()
-    qdd0 = initial_acceleration(problem, q0, v0, 0.0)
-    state = State(0.0, q0.copy(), v0.copy(), qdd0, qdd0.copy())
-    # the initial evaluation fills the section buffers for the t = 0 outputs
-    model.evaluate(state.q, want_tangent=False)
-    V0 = model.energies_at(state.q, state.v)[1]
+    q = model.q0.copy()
+    v = model.v0.copy()
+    qdd = initial_acceleration(problem, q, v, 0.0)
+    a = qdd.copy()
+    f_res = problem.full_residual(q, v, qdd, 0.0) + problem.f_ext(0.0)
+    model.evaluate(q, want_tangent=False)       # section buffers of the t = 0 state
+    V0 = model.energies_at(q, v)[1]
+
+    presc_dofs = np.array([dof for dof, _ in model.prescribed], dtype=np.int64)
+    patterns = np.array([pat for _, pat in model.load_patterns]).reshape(-1, model.ndof)
+    f_ext_base = np.zeros(model.ndof)
+    power_prev = problem.f_ext(0.0).copy()
+    power_prev[presc_dofs] = f_res[presc_dofs]
+    counters = np.zeros(5)
 
     names = column_names(nb)
-    rows, times = [], []
+    rows, times, extra_rows = [], [], []
     snaps = {"t": [], "points": [], "eps_p_sections": [], "eps_p_top_fibre": [], "eps_p_bot_fibre": []}
-    loaded = [(load, pat) for load, pat in model.load_patterns]
-    prescribed_dofs = [dof for dof, _ in model.prescribed]
-    E_plastic = 0.0
-    W_ext = 0.0
     E_mech0 = None
 
-    def record(state, per_beam):
+    def record(t):
         nonlocal E_mech0
-        e_el = float(model.energies[0])
-        Ek, V = model.energies_at(state.q, state.v)
-        Eg = V - V0
-        Ee = e_el
-        Em = Ek + Eg + Ee + E_plastic
+        per_beam = probes.read(q, v, qdd)
+        Ek, V = model.energies_at(q, v)
+        Ee = float(model.energies[0])
+        Ep = float(probes.plastic_work[0])
+        Em = Ek + (V - V0) + Ee + Ep
         if E_mech0 is None:
             E_mech0 = Em
-        E_num = E_mech0 + W_ext - Em
-        row = []
-        for vals in per_beam:
-            row.extend(vals)
-        row += [Ek, Eg, Ee, E_plastic, E_num, Em + E_num]
-        rows.append(row)
-        times.append(state.t)
+        E_num = E_mech0 + counters[3] - Em
+        row = [x for vals in per_beam for x in vals]
+        rows.append(row + [Ek, V - V0, Ee, Ep, E_num, Em + E_num])
+        times.append(t)
+        extra_rows.append(list(probes.moment_recovered))
         if options.keep_snapshots:
-            snaps["t"].append(state.t)
-            snaps["points"].append(np.stack([state.q[nd[:, :2]] for nd in model.node_dofs]))
+            snaps["t"].append(t)
+            snaps["points"].append(np.stack([q[nd[:, :2]] for nd in model.node_dofs]))
             snaps["eps_p_sections"].append(np.max(np.abs(model.eps_p), axis=2))
             snaps["eps_p_top_fibre"].append(model.eps_p[:, :, -1].copy())
             snaps["eps_p_bot_fibre"].append(model.eps_p[:, :, 0].copy())
 
-    def ext_power_terms(state):
-        """Generalised forces of end loads and clamp reactions, for trapezoidal work sums."""
-        vals = []
-        for load, pat in loaded:
-            vals.append(load.factor(state.t) * pat)
-        if prescribed_dofs:
-            R = problem.full_residual(state.q, state.v, state.qdd, state.t)
-            pr = np.zeros_like(state.q)
-            pr[prescribed_dofs] = R[prescribed_dofs]
-            vals.append(pr)
-        return sum(vals) if vals else None
+    def step_inputs(t_ends):
+        factors = np.array([[load.factor(t) for load, _ in model.load_patterns] for t in t_ends])
+        factors = factors.reshape(len(t_ends), len(model.load_patterns))
+        presc = np.zeros((len(t_ends), 3, presc_dofs.size))
+        for s_, t in enumerate(t_ends):
+            for k, (_, th, dth, ddth) in enumerate(model.prescribed_motion(t)):
+                presc[s_, :, k] = th, dth, ddth
+        return factors, presc
 
-    record(state, probes.accept(state.q, state.v))
-    F_prev = ext_power_terms(state)
+    def run(t_start, h, count):
+        t_ends = t_start + h * np.arange(1, count + 1)
+        factors, presc = step_inputs(t_ends)
+        return integrate_steps(beam_residual, beam_accept, problem.pdata, model.free, q, v, qdd, a,
+                               h, count, am, af, gam, bet, f_ext_base, patterns, factors, presc_dofs,
+                               presc, res_tol, increment_tol, options.max_newton, f_res, model.band,
+                               model.bw, power_prev, counters)
+
+    record(0.0)
     stats = {"steps": 0, "newton_iterations": 0, "step_cuts": 0, "max_newton_in_step": 0,
              "rejected_steps": 0}
     status, t_fail = "ok", None
     last_progress = wall0
-    min_h = dt / 2.0 ** options.max_step_cuts
-    am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
-    res_tol = options.newton_atol + options.newton_rtol * problem.scale
-    presc_dofs = np.array(prescribed_dofs, dtype=np.int64)
-    presc = np.zeros((3, len(prescribed_dofs)))
-    has_loads = bool(loaded)
-    f_ext_const = problem.f_ext(0.0).copy()
-    work = [np.zeros(model.ndof) for _ in range(5)]
-    rhs = np.zeros(model.nfree)
-    try:
-        for n in range(n_steps):
-            t_target = (n + 1) * dt
-            h = t_target - state.t
-            while state.t < t_target - 1e-12 * dt:
-                h = min(h, t_target - state.t)
-                t1 = state.t + h
-                f_ext = problem.f_ext(t1) if has_loads else f_ext_const
-                for k, (dof, th, dth, ddth) in enumerate(model.prescribed_motion(t1)):
-                    presc[:, k] = th, dth, ddth
-                q1, v1, qdd1, a1, f_int = work
-                code, its, rnorm = newton_step(
-                    beam_residual, problem.pdata, model.free, state.q, state.v, state.qdd,
-                    state.a, h, am, af, gam, bet, f_ext, presc_dofs, presc[0], presc[1], presc[2],
-                    res_tol, increment_tol, options.max_newton, q1, v1, qdd1, a1, f_int,
-                    model.band, model.bw, rhs)
-                stats["newton_iterations"] += its
-                if code != 1:
-                    stats["rejected_steps"] += 1
-                    if h / 2.0 < min_h * (1 - 1e-9):
-                        raise RuntimeError(
-                            f"Newton failed at t = {state.t:.6g} s after {options.max_step_cuts} step cuts "
-                            f"(last residual {rnorm:.3e}, step {h:.3e} s)")
-                    h /= 2.0
+    n_done = 0          # steps of size dt completed
+    t_now = 0.0
+    while n_done < n_steps:
+        chunk = min(stride - n_done % stride, n_steps - n_done)
+        done = run(n_done * dt, dt, chunk)
+        n_done += done
+        t_now = n_done * dt
+        if done < chunk:
+            # retry the failed step in halves, quarters, ...
+            stats["rejected_steps"] += 1
+            ok = False
+            for level in range(1, options.max_step_cuts + 1):
+                stats["step_cuts"] += 1
+                pieces = 2 ** level
+                h = dt / pieces
+                sub_done = run(t_now, h, pieces)
+                if sub_done == pieces:
+                    ok = True
+                    break
+                # keep the converged sub-steps and cut the rest of the step further
+                stats["rejected_steps"] += 1
+                t_now += sub_done * h
+                rest = dt - (t_now - n_done * dt)
+                if rest <= 1e-12 * dt:
+                    ok = True
+                    break
+                # the remainder is covered at the next level from the new start
+                dt_left = rest
+                for lev2 in range(level + 1, options.max_step_cuts + 1):
                     stats["step_cuts"] += 1
-                    continue
-                stats["steps"] += 1
-                if its > stats["max_newton_in_step"]:
-                    stats["max_newton_in_step"] = its
-                new = State(t1, q1.copy(), v1.copy(), qdd1.copy(), a1.copy())
-                model.commit()
-                E_plastic += float(model.energies[1])
-                if has_loads or prescribed_dofs:
-                    F_new = ext_power_terms(new)
-                    W_ext += 0.5 * float((F_prev + F_new) @ (new.q - state.q))
-                    F_prev = F_new
-                probes.update(new.q)
-                state = new
-                h = t_target - state.t
-            if (n + 1) % stride == 0 or n == n_steps - 1:
-                record(state, probes.read(state.q, state.v))
-            if progress is not None:
-                now = time.perf_counter()
-                if now - last_progress > 0.25:
-                    progress(state.t, n_steps * dt)
-                    last_progress = now
-    except (RuntimeError, FloatingPointError, ValueError, ZeroDivisionError) as exc:
-        status, t_fail = f"failed at t = {state.t:.6g} s: {exc}", state.t
+                    pieces2 = max(1, int(round(dt_left / (dt / 2 ** lev2))))
+                    h2 = dt_left / pieces2
+                    d2 = run(t_now, h2, pieces2)
+                    t_now += d2 * h2
+                    dt_left = dt - (t_now - n_done * dt)
+                    if d2 == pieces2 or dt_left <= 1e-12 * dt:
+                        ok = True
+                        break
+                    stats["rejected_steps"] += 1
+                break
+            if not ok:
+                status = (f"failed at t = {t_now:.6g} s: Newton did not converge after "
+                          f"{options.max_step_cuts} step halvings (last residual {counters[4]:.3e})")
+                t_fail = t_now
+                break
+            n_done += 1
+            t_now = n_done * dt
+        if n_done % stride == 0 or n_done == n_steps:
+            record(t_now)
+        if progress is not None:
+            now = time.perf_counter()
+            if now - last_progress > 0.25:
+                progress(t_now, n_steps * dt)
+                last_progress = now
+    if status != "ok":
+        record(t_now)    # the last converged state, so the partial result ends where the run did
     if progress is not None:
-        progress(state.t, n_steps * dt)
+        progress(t_now, n_steps * dt)
     wall = time.perf_counter() - wall0
     data = np.array(rows, dtype=float)
     series = {name: data[:, j] for j, name in enumerate(names)}
+    stats["steps"] = int(counters[0])
+    stats["newton_iterations"] = int(counters[1])
+    stats["max_newton_in_step"] = int(counters[2])
     stats["wall_time"] = wall
-    stats["simulated_time"] = state.t
-    stats["wall_per_simulated_second"] = wall / state.t if state.t > 0 else float("nan")
+    stats["simulated_time"] = t_now
+    stats["wall_per_simulated_second"] = wall / t_now if t_now > 0 else float("nan")
     stats["newton_per_step"] = stats["newton_iterations"] / max(stats["steps"], 1)
     metadata = describe(model, options, params)
     snapshots = None
     if options.keep_snapshots:
-        snapshots = {k: np.asarray(v) for k, v in snaps.items()}
+        snapshots = {k: np.asarray(v_) for k, v_ in snaps.items()}
         snapshots["cells"] = [np.column_stack((np.arange(model.n_el_beam), np.arange(1, model.n_el_beam + 1)))
                               for _ in range(nb)]
         snapshots["section_x"] = model.sec_x.copy()
         snapshots["element_beam"] = model.elem_beam.copy()
+    extra = {"W_ext": float(counters[3])}
+    er = np.array(extra_rows, dtype=float).reshape(len(times), nb)
+    for b in range(nb):
+        extra[f"M_mid_recovered_{b + 1}"] = er[:, b]
     result = FEResult(t=np.asarray(times), series=series, stats=stats, status=status, t_fail=t_fail,
-                      metadata=metadata, snapshots=snapshots, extra={"W_ext": W_ext})
+                      metadata=metadata, snapshots=snapshots, extra=extra)
     if status != "ok" and raise_on_failure:
         from .api import SimulationError
         raise SimulationError(status, result)

@@ -110,3 +110,65 @@ def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, be
         for i in range(nfree):
             qdd[free[i]] -= rhs[i]
     return 0, max_newton, rn
+
+
+@njit(cache=False)
+def integrate_steps(residual, accept, data, free, q, v, qdd, a, h, n_steps, am, af, gamma, beta,
+                    f_ext_base, load_patterns, load_factors, presc_dofs, presc, res_tol, dtol,
+                    max_newton, f_res, band, bw, power_prev, counters):
+    """n_steps steps of size h from (q, v, qdd, a), advanced in place.
+
+    load_factors[s, l] scales load_patterns[l] at the end of step s, presc[s, 0..2, k]
+    are the prescribed values, rates and second rates at the end of step s. After each
+    converged step `accept(data, q, v)` commits the problem's history. power_prev holds
+    the generalised forces doing external work at the current state (nodal loads on free
+    DOFs, the residual force i.e. load plus reaction on prescribed DOFs); the trapezoidal
+    work of each step is added into counters[3].
+    counters: [0] steps done, [1] Newton iterations, [2] max iterations in a step,
+    [3] external work, [4] last residual norm.
+    Returns the number of steps completed (< n_steps when Newton failed).
+    """
+    n = q.size
+    q1 = np.empty(n)
+    v1 = np.empty(n)
+    qdd1 = np.empty(n)
+    a1 = np.empty(n)
+    f_ext = np.empty(n)
+    power_new = np.empty(n)
+    rhs = np.empty(free.size)
+    nl = load_patterns.shape[0]
+    for s in range(n_steps):
+        for i in range(n):
+            f_ext[i] = f_ext_base[i]
+        for l in range(nl):
+            fac = load_factors[s, l]
+            for i in range(n):
+                f_ext[i] += fac * load_patterns[l, i]
+        code, its, rn = newton_step(residual, data, free, q, v, qdd, a, h, am, af, gamma, beta,
+                                    f_ext, presc_dofs, presc[s, 0], presc[s, 1], presc[s, 2],
+                                    res_tol, dtol, max_newton, q1, v1, qdd1, a1, f_res, band, bw,
+                                    rhs)
+        counters[1] += its
+        counters[4] = rn
+        if code != 1:
+            return s
+        if its > counters[2]:
+            counters[2] = its
+        accept(data, q1, v1)
+        # external work: trapezoidal rule on the generalised forces
+        for i in range(n):
+            power_new[i] = f_ext[i]
+        for k in range(presc_dofs.size):
+            power_new[presc_dofs[k]] = f_res[presc_dofs[k]]
+        w = 0.0
+        for i in range(n):
+            w += 0.5 * (power_prev[i] + power_new[i]) * (q1[i] - q[i])
+            power_prev[i] = power_new[i]
+        counters[3] += w
+        for i in range(n):
+            q[i] = q1[i]
+            v[i] = v1[i]
+            qdd[i] = qdd1[i]
+            a[i] = a1[i]
+        counters[0] += 1
+    return n_steps

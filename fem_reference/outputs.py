@@ -9,11 +9,16 @@ strain there and add no force.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
 from .material import return_map
+
+
+ProbeData = namedtuple("ProbeData", ["chord_ref", "root", "tip", "pe", "pk", "pn", "half", "E", "H",
+                                     "sy", "plastic", "eps_p_bot", "eps_p_top", "plastic_work"])
 
 
 def wrap(a):
@@ -43,6 +48,7 @@ class MidspanProbes:
         self.chord_ref = np.array(model.initial_angles, float)
         self.eps_p_bot = np.zeros(nb)
         self.eps_p_top = np.zeros(nb)
+        self._arrays()
 
     def chord(self, q, v, b):
         nd = self.model.node_dofs[b]
@@ -94,26 +100,41 @@ class MidspanProbes:
         self._H = np.array([bm.hardening_modulus for bm in beams])
         self._sy = np.array([bm.yield_stress if bm.yield_stress is not None else np.inf for bm in beams])
         self._plastic = np.array([bool(m.elem_fibres[b * m.n_el_beam]) for b in range(nb)])
+        self.plastic_work = np.zeros(1)
+        self.data = ProbeData(self.chord_ref, self._root, self._tip, self._pe, self._pk, self._pn,
+                              self._half, self._E, self._H, self._sy, self._plastic,
+                              self.eps_p_bot, self.eps_p_top, self.plastic_work)
 
     def update(self, q):
         """Once per accepted step: chord tracking and the probe fibres' return map."""
-        if not hasattr(self, "_root"):
-            self._arrays()
-        m = self.model
-        _update_kernel(q, self.chord_ref, self._root, self._tip, self._pe, self._pk, self._pn,
-                       m.sec_eps0, m.sec_kappa, self._half, self._E, self._H, self._sy,
-                       self._plastic, self.eps_p_bot, self.eps_p_top)
+        update_probes(self.data, q, self.model.sec_eps0, self.model.sec_kappa)
 
-    def read(self, q, v):
-        """Per-beam (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top) after update(q)."""
+    def read(self, q, v, qdd=None):
+        """Per-beam (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top) after update(q).
+        Also sets self.moment_section (pointwise resultant of the midspan sections) and
+        self.moment_recovered (nodal equilibrium recovery, needs qdd)."""
         m = self.model
         out = []
+        self.moment_section = []
+        self.moment_recovered = []
         for b in range(len(m.system.beams)):
             theta, omega, r0, _ = self.chord(q, v, b)
             w = self.midspan_deflection(q, b, r0, theta)
             _, _, M = self.section_state(b)
+            self.moment_section.append(M)
+            Mr = self.recovered_moment(q, v, qdd, b) if qdd is not None else np.nan
+            self.moment_recovered.append(Mr)
             out.append((theta, omega, w, M, self.eps_p_bot[b], self.eps_p_top[b]))
         return out
+
+    def recovered_moment(self, q, v, qdd, b):
+        vals = []
+        for e, k in self.sections[b]:
+            if k == 0:
+                vals.append(element_end_moments(self.model, e, q, v, qdd)[0])
+            elif k == self.model.nq - 1:
+                vals.append(element_end_moments(self.model, e, q, v, qdd)[1])
+        return float(np.mean(vals)) if vals else np.nan
 
     def accept(self, q, v):
         self.update(q)
@@ -121,8 +142,10 @@ class MidspanProbes:
 
 
 @njit(cache=True)
-def _update_kernel(q, chord_ref, root, tip, pe, pk, pn, sec_eps0, sec_kappa, half, E, H, sy,
-                   plastic, eps_p_bot, eps_p_top):
+def update_probes(pr, q, sec_eps0, sec_kappa):
+    chord_ref, root, tip, pe, pk, pn = pr.chord_ref, pr.root, pr.tip, pr.pe, pr.pk, pr.pn
+    half, E, H, sy, plastic = pr.half, pr.E, pr.H, pr.sy, pr.plastic
+    eps_p_bot, eps_p_top = pr.eps_p_bot, pr.eps_p_top
     for b in range(chord_ref.size):
         dx = q[tip[b, 0]] - q[root[b, 0]]
         dy = q[tip[b, 1]] - q[root[b, 1]]
@@ -145,3 +168,32 @@ def column_names(n_beams):
     for i in range(1, n_beams + 1):
         names += [f"theta_{i}", f"omega_{i}", f"w_mid_{i}", f"M_mid_{i}", f"eps_p_bot_{i}", f"eps_p_top_{i}"]
     return names + ["E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"]
+
+
+def element_end_moments(model, e, q, v, qdd):
+    """Section moments int sigma y dA at both ends of element e, recovered from the
+    element's own equilibrium: the end moment conjugate to a nodal rotation is the
+    element's internal plus inertia-minus-gravity force at that rotation DOF (virtual
+    work with delta theta_i alone moves only the element's transverse field). For the
+    cubic element this nodal recovery is far more accurate than the pointwise
+    resultant of the end section (exact at the nodes in linear statics)."""
+    from .corotational import internal_force
+    from .inertia import InertiaData, inertia_force
+    m = model
+    sl = slice(e, e + 1)
+    dofs = m.elem_dofs[sl]
+    f = np.zeros(m.ndof)
+    nq, nf = m.nq, m.nf
+    trial = np.zeros((1, nq, nf))
+    s0, s1, s2 = np.zeros((1, nq)), np.zeros((1, nq)), np.zeros((1, nq))
+    beta = np.zeros(1)
+    energies = np.zeros(2)
+    internal_force(q, dofs, m.L0[sl], m.beta_ref[sl], m.B1[sl], m.B2[sl], m.secw[sl],
+                   m.elem_EA[sl], m.elem_EI[sl], m.elem_E[sl], m.elem_H[sl], m.elem_sy[sl],
+                   m.elem_fibres[sl], m.fib_y[sl], m.fib_A[sl], m.eps_p[sl], trial, s0, s1, s2,
+                   beta, f, np.zeros((1, 1)), m.dof_free, 0, 0.0, False, energies)
+    idata = InertiaData(dofs, m.L0[sl], m.elem_mu[sl], m.idata.xi, m.idata.wq, m.gravity,
+                        np.zeros(0), beta, np.zeros(2))
+    inertia_force(idata, q, v, qdd, f, np.zeros((1, 1)), m.dof_free, 0, False, False)
+    # Mk(0) = -f[theta1], Mk(L) = f[theta2]; int sigma y dA = -Mk
+    return f[dofs[0, 2]], -f[dofs[0, 5]]

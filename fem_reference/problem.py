@@ -1,15 +1,28 @@
-"""The beam system as the integrator sees it: one compiled residual function."""
+"""The beam system as the integrator sees it: a compiled residual and a compiled
+commit hook, both reading one tuple (element data, inertia data, probe data)."""
 from __future__ import annotations
 
 from numba import njit
 
 from .corotational import evaluate as internal_evaluate
 from .inertia import inertia_force
+from .outputs import update_probes
 
 
 @njit(cache=False)
 def beam_residual(pdata, q, v, qdd, c, f, band):
     """f = inertia - gravity + internal force (all DOFs), band += M + c K (free DOFs)."""
-    data, idata = pdata
+    data, idata, pr = pdata
     internal_evaluate(data, q, c, True, f, band)
     inertia_force(idata, q, v, qdd, f, band, data.dof_free, data.bw, True, False)
+
+
+@njit(cache=False)
+def beam_accept(pdata, q, v):
+    """History commit of a converged step: fibre plastic strains, chord angles, plastic
+    work, then chord-angle tracking and probe fibres of the outputs."""
+    data, idata, pr = pdata
+    data.eps_p_n[:, :, :] = data.eps_p_trial
+    data.beta_ref[:] = data.beta_out
+    pr.plastic_work[0] += data.energies[1]
+    update_probes(pr, q, data.sec_eps0, data.sec_kappa)
