@@ -1,0 +1,107 @@
+"""The equations of motion: each beam's M and Q from the submodels its options ask for,
+reduced to the system's minimal coordinates, and solved for the accelerations.
+
+Quasi-static axial modes are algebraic: their inertia is dropped and their rows
+solved for the axial coordinates a by fixed-point passes with the axial stiffness
+as the Jacobian (its other parts are smaller by m theta'^2 / K_aa, about 1e-6),
+starting from the a of the last accepted step.
+"""
+import numpy as np
+from numba import njit
+
+from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
+from .joints import chain_kinematics
+from .linalg import cholesky_solve
+
+
+@njit(cache=True)
+def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q):
+    bm = d.beams[b]
+    M[:, :] = 0.0
+    Q[:] = 0.0
+    if d.level == stiffening.FULL:
+        full_kinematics.add_mass_and_forces(bm, d.gravity, theta, p, theta_dot, p_dot, M, Q, w.scratch)
+    else:
+        floating_frame.add_mass_and_forces(bm, d.gravity, theta, p, theta_dot, p_dot, M, Q)
+        if d.level == stiffening.FIRST_ORDER:
+            stiffening.add_first_order(bm, d.gravity, theta, p, theta_dot, M, Q)
+    elasticity.add_force(bm, p, Q)
+    if bm.plastic:
+        plasticity.add_force(bm, p, hist.eps_p[b], Q, w.eps_buf)
+    if d.n_loads > 0:
+        loads.add_end_loads(bm, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
+
+
+@njit(cache=True)
+def reduced_system(d, t, qm, vm, hist, w):
+    """M_red = sum T^T M T and Q_red = sum T^T (Q - M gamma) over the beams."""
+    chain_kinematics(d, t, qm, vm, w)
+    N = qm.shape[0]
+    nf = w.Mi.shape[0]
+    w.Mred[:, :] = 0.0
+    w.Qred[:] = 0.0
+    Mi, Qi, MT = w.Mi, w.Qi, w.MT
+    for b in range(d.order.shape[0]):
+        beam_mass_and_forces(d, b, t, w.theta[b], w.p[b], w.theta_dot[b], w.p_dot[b], hist, w, Mi, Qi)
+        T = w.T[b]
+        for i in range(nf):
+            s = 0.0
+            for j in range(nf):
+                s += Mi[i, j] * w.gam[b, j]
+            Qi[i] -= s
+        MT[:, :] = 0.0
+        for j in range(nf):
+            for c in range(N):
+                tjc = T[j, c]
+                if tjc != 0.0:
+                    for i in range(nf):
+                        MT[i, c] += Mi[i, j] * tjc
+        for i in range(nf):
+            for r in range(N):
+                tir = T[i, r]
+                if tir != 0.0:
+                    w.Qred[r] += tir * Qi[i]
+                    for c in range(N):
+                        w.Mred[r, c] += tir * MT[i, c]
+
+
+@njit(cache=True)
+def accelerations(d, t, y, hist, w):
+    """Set w.qm, w.vm (all minimal coordinates, quasi-static axial ones solved) and w.acc; False if M is singular."""
+    nd = d.n_dyn
+    N = w.qm.shape[0]
+    w.qm[:nd] = y[:nd]
+    w.vm[:nd] = y[nd:2 * nd]
+    w.vm[nd:] = 0.0
+    if N == nd:
+        reduced_system(d, t, w.qm, w.vm, hist, w)
+        return cholesky_solve(w.Mred, w.Qred, w.L, w.acc, N)
+    w.qm[nd:] = hist.a_committed[:N - nd]
+    ok = True
+    for _ in range(d.quasi_static_passes):
+        reduced_system(d, t, w.qm, w.vm, hist, w)
+        ok = cholesky_solve(w.Mred, w.Qred, w.L, w.acc, nd)
+        for r in range(nd, N):
+            s = w.Qred[r]
+            for c in range(nd):
+                s -= w.Mred[r, c] * w.acc[c]
+            w.residual[r - nd] = s
+        for r in range(N - nd):
+            s = 0.0
+            for c in range(N - nd):
+                s += d.Kaa_inv[r, c] * w.residual[c]
+            w.qm[nd + r] += s
+    w.acc[nd:] = 0.0
+    return ok
+
+
+@njit(cache=True)
+def rhs(t, y, ctx, out):
+    d, hist_array, work_array = ctx
+    hist = hist_array[0]
+    w = work_array[0]
+    ok = accelerations(d, t, y, hist, w)
+    nd = d.n_dyn
+    for i in range(nd):
+        out[i] = y[nd + i]
+        out[nd + i] = w.acc[i] if ok else np.nan

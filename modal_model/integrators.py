@@ -1,0 +1,201 @@
+"""Time integrators, kept apart from the equations they integrate.
+
+Both accept three callbacks: ``rhs(t, y, ctx, out)``, ``on_accept(t, y, ctx)``
+(called once per accepted step: this is where plastic history is committed) and
+``on_sample(t, y, ctx, row)`` (called at every output time with the dense-output
+state, before the step that contains it is committed).
+
+- ``dopri5_advance``: Dormand-Prince 5(4) with Hairer's stabilised step-size
+  controller and 4th-order dense output, compiled whole with numba so the cost per
+  step is that of the right-hand side.
+- ``RadauStepper``: scipy's implicit Radau IIA (order 5), for stiff settings such as
+  dynamic axial modes with large tolerances; one Python call per step.
+"""
+import numpy as np
+from numba import njit
+
+OK, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE = 0, 1, 2, 3
+STATUS_TEXT = {
+    OK: "ok",
+    STEP_TOO_SMALL: "step size fell below the round-off limit",
+    TOO_MANY_STEPS: "step count exceeded the limit",
+    NOT_FINITE: "the right-hand side is not finite (singular mass matrix or blow-up)",
+}
+
+# Dormand & Prince (1980) coefficients; dense output of Hairer, Norsett & Wanner, DOPRI5.
+C2, C3, C4, C5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9
+A21 = 1 / 5
+A31, A32 = 3 / 40, 9 / 40
+A41, A42, A43 = 44 / 45, -56 / 15, 32 / 9
+A51, A52, A53, A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
+A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
+A71, A73, A74, A75, A76 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
+E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40
+D1, D3, D4, D5 = -12715105075 / 11282082432, 87487479700 / 32700410799, -10690763975 / 1880347072, \
+    701980252875 / 199316789632
+D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
+
+
+@njit(cache=True)
+def dopri5_advance(rhs, on_accept, on_sample, ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+                   rtol, atol, h_max, max_steps, stats):
+    """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
+
+    stats: [accepted, rejected, rhs evaluations] accumulated in place.
+    """
+    n = y.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
+    yt = np.empty(n)
+    ynew = np.empty(n)
+    r1 = np.empty(n)
+    r2 = np.empty(n)
+    r3 = np.empty(n)
+    r4 = np.empty(n)
+    r5 = np.empty(n)
+    ys = np.empty(n)
+    beta, safe, facc1, facc2 = 0.04, 0.9, 5.0, 0.1
+    expo1 = 0.2 - 0.75 * beta
+    facold = 1e-4
+    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
+        on_sample(t_samples[i_sample], y, ctx, rows[i_sample])
+        i_sample += 1
+    rhs(t, y, ctx, k1)
+    stats[2] += 1
+    steps = 0
+    reject = False
+    while t < t_stop:
+        if steps >= max_steps:
+            return TOO_MANY_STEPS, t, h, i_sample
+        if h > h_max:
+            h = h_max
+        last = t + 1.01 * h >= t_stop
+        if last:
+            h = t_stop - t
+        if h <= 1e-14 * max(1.0, abs(t)):
+            return STEP_TOO_SMALL, t, h, i_sample
+        for i in range(n):
+            yt[i] = y[i] + h * A21 * k1[i]
+        rhs(t + C2 * h, yt, ctx, k2)
+        for i in range(n):
+            yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
+        rhs(t + C3 * h, yt, ctx, k3)
+        for i in range(n):
+            yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
+        rhs(t + C4 * h, yt, ctx, k4)
+        for i in range(n):
+            yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+        rhs(t + C5 * h, yt, ctx, k5)
+        for i in range(n):
+            yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+        rhs(t + h, yt, ctx, k6)
+        for i in range(n):
+            ynew[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
+        rhs(t + h, ynew, ctx, k7)
+        stats[2] += 6
+        steps += 1
+        err = 0.0
+        for i in range(n):
+            sk = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sk
+            err += e * e
+        err = np.sqrt(err / n)
+        if not np.isfinite(err):
+            if h < 1e-12:
+                return NOT_FINITE, t, h, i_sample
+            h *= 0.1
+            reject = True
+            stats[1] += 1
+            continue
+        fac11 = err ** expo1
+        if err <= 1.0:
+            fac = fac11 / facold**beta
+            fac = max(facc2, min(facc1, fac / safe))
+            hnew = h / fac
+            facold = max(err, 1e-4)
+            if reject:
+                hnew = min(hnew, h)
+            reject = False
+            t_new = t_stop if last else t + h
+            # dense output over [t, t + h], evaluated before the step's history is committed
+            if i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
+                for i in range(n):
+                    ydiff = ynew[i] - y[i]
+                    bspl = h * k1[i] - ydiff
+                    r1[i] = y[i]
+                    r2[i] = ydiff
+                    r3[i] = bspl
+                    r4[i] = ydiff - h * k7[i] - bspl
+                    r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
+                while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
+                    s = (t_samples[i_sample] - t) / h
+                    s1 = 1.0 - s
+                    for i in range(n):
+                        ys[i] = r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i])))
+                    on_sample(t_samples[i_sample], ys, ctx, rows[i_sample])
+                    i_sample += 1
+            on_accept(t_new, ynew, ctx)
+            stats[0] += 1
+            for i in range(n):
+                y[i] = ynew[i]
+                k1[i] = k7[i]
+            t = t_new
+            h = hnew
+        else:
+            h = h / min(facc1, fac11 / safe)
+            reject = True
+            stats[1] += 1
+    return OK, t, h, i_sample
+
+
+class RadauStepper:
+    """scipy's Radau IIA stepped one accepted step at a time, with the same callbacks."""
+
+    def __init__(self, rhs, on_accept, on_sample, ctx, t, y, t_end, rtol, atol, h_max):
+        from scipy.integrate import Radau
+
+        self._rhs, self._accept, self._sample, self._ctx = rhs, on_accept, on_sample, ctx
+        self._buf = np.empty_like(y)
+        self.n_rhs = 0
+
+        def fun(time, state):
+            out = np.empty_like(state)
+            rhs(time, state, ctx, out)
+            self.n_rhs += 1
+            return out
+
+        self.solver = Radau(fun, t, y.copy(), t_bound=t_end, rtol=rtol, atol=atol,
+                            max_step=h_max if np.isfinite(h_max) else np.inf)
+
+    def advance(self, t_stop, y, t_samples, i_sample, rows, stats, max_steps):
+        s = self.solver
+        while i_sample < len(t_samples) and t_samples[i_sample] <= s.t:
+            self._sample(t_samples[i_sample], s.y.copy(), self._ctx, rows[i_sample])
+            i_sample += 1
+        steps = 0
+        while s.t < t_stop:
+            if steps >= max_steps:
+                return TOO_MANY_STEPS, s.t, s.step_size or 0.0, i_sample
+            t_old = s.t
+            message = s.step()
+            steps += 1
+            if s.status == "failed":
+                y[:] = s.y
+                return STEP_TOO_SMALL if "small" in str(message) else NOT_FINITE, s.t, 0.0, i_sample
+            if not np.all(np.isfinite(s.y)):
+                return NOT_FINITE, t_old, 0.0, i_sample
+            if i_sample < len(t_samples) and t_samples[i_sample] <= s.t:
+                dense = s.dense_output()
+                while i_sample < len(t_samples) and t_samples[i_sample] <= s.t:
+                    self._sample(t_samples[i_sample], dense(t_samples[i_sample]), self._ctx, rows[i_sample])
+                    i_sample += 1
+            self._accept(s.t, s.y.copy(), self._ctx)
+            stats[0] += 1
+        stats[2] = self.n_rhs
+        y[:] = s.y
+        return OK, s.t, s.step_size, i_sample

@@ -1,0 +1,101 @@
+"""Joints in minimal (recursive) coordinates.
+
+The system's coordinates are the free frame angles and all modal coordinates; a
+beam's origin r0 is not a coordinate but follows its joint: fixed for a pin or a
+clamp, the parent's tip for a hinge,
+
+    r0_child = r0_parent + A_parent [l + phi1(l) p - 1/2 p^T H(l) p ; phi2(l) p].
+
+Each beam's full velocity [r0', theta', p'] = T qm' + tau and acceleration
+T qm'' + gamma (tau, gamma: prescribed clamp rotation and quadratic velocity terms),
+so the hinge holds by construction and the reduced equations are sum T^T (M T qm'' - Q + M gamma) = 0.
+"""
+import numpy as np
+from numba import njit
+
+from .stiffening import foreshortened_point
+
+PIN, CLAMP, HINGE = 0, 1, 2
+CONSTANT, SPIN_UP, HARMONIC = 0, 1, 2
+
+
+@njit(cache=True)
+def prescribed_angle(kind, par, t):
+    """(theta, theta', theta'') of a clamp's rotation history; par = [theta0, omega, ramp, amplitude, frequency]."""
+    theta0 = par[0]
+    if kind == SPIN_UP:
+        omega, T = par[1], par[2]
+        if t < T:
+            a = 2.0 * np.pi / T
+            return (theta0 + omega / T * (0.5 * t * t + (np.cos(a * t) - 1.0) / (a * a)),
+                    omega / T * (t - np.sin(a * t) / a),
+                    omega / T * (1.0 - np.cos(a * t)))
+        return theta0 + omega * (t - 0.5 * T), omega, 0.0
+    if kind == HARMONIC:
+        w = 2.0 * np.pi * par[4]
+        return (theta0 + par[3] * np.sin(w * t), par[3] * w * np.cos(w * t), -par[3] * w * w * np.sin(w * t))
+    return theta0, 0.0, 0.0
+
+
+@njit(cache=True)
+def chain_kinematics(d, t, qm, vm, w):
+    """Fill w.theta, w.theta_dot, w.r0, w.T, w.tau, w.gam, w.p, w.p_dot for every beam, parents first."""
+    n = d.n_modes
+    rho = w.rho
+    rho_p = w.rho_p
+    for idx in range(d.order.shape[0]):
+        b = d.order[idx]
+        bm = d.beams[b]
+        w.T[b, :, :] = 0.0
+        w.tau[b, :] = 0.0
+        w.gam[b, :] = 0.0
+        if bm.root_kind == CLAMP:
+            th, thd, thdd = prescribed_angle(bm.rot_kind, bm.rot_params, t)
+            w.tau[b, 2] = thd
+            w.gam[b, 2] = thdd
+        else:
+            k = bm.theta_index
+            th, thd = qm[k], vm[k]
+            w.T[b, 2, k] = 1.0
+        w.theta[b] = th
+        w.theta_dot[b] = thd
+        for m in range(n):
+            w.T[b, 3 + m, bm.p_index[m]] = 1.0
+            w.p[b, m] = qm[bm.p_index[m]]
+            w.p_dot[b, m] = vm[bm.p_index[m]]
+        if bm.root_kind != HINGE:
+            w.r0[b, 0] = bm.root_at[0]
+            w.r0[b, 1] = bm.root_at[1]
+            continue
+        j = bm.parent
+        pm = d.beams[j]
+        pj = w.p[j]
+        vj = w.p_dot[j]
+        vHv = foreshortened_point(d.level, pm.length, pm.phi1_tip, pm.phi2_tip, pm.H_tip, pj, vj, rho, rho_p)
+        rho[0] += pm.length
+        c, s = np.cos(w.theta[j]), np.sin(w.theta[j])
+        ax, ay = c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]          # A rho
+        w.r0[b, 0] = w.r0[j, 0] + ax
+        w.r0[b, 1] = w.r0[j, 1] + ay
+        rv0 = rv1 = 0.0
+        for m in range(n):
+            rv0 += rho_p[0, m] * vj[m]
+            rv1 += rho_p[1, m] * vj[m]
+        thdj = w.theta_dot[j]
+        for col in range(w.T.shape[2]):
+            tx = w.T[j, 0, col] - ay * w.T[j, 2, col]
+            ty = w.T[j, 1, col] + ax * w.T[j, 2, col]
+            for m in range(n):
+                tjm = w.T[j, 3 + m, col]
+                if tjm != 0.0:
+                    tx += (c * rho_p[0, m] - s * rho_p[1, m]) * tjm
+                    ty += (s * rho_p[0, m] + c * rho_p[1, m]) * tjm
+            w.T[b, 0, col] = tx
+            w.T[b, 1, col] = ty
+        w.tau[b, 0] = w.tau[j, 0] - ay * w.tau[j, 2]
+        w.tau[b, 1] = w.tau[j, 1] + ax * w.tau[j, 2]
+        # -theta'^2 A rho + 2 theta' A I~ rho_p p' + A [-p'^T H p' ; 0]
+        e1 = -thdj * thdj * rho[0] - 2.0 * thdj * rv1 - vHv
+        e2 = -thdj * thdj * rho[1] + 2.0 * thdj * rv0
+        w.gam[b, 0] = w.gam[j, 0] - ay * w.gam[j, 2] + c * e1 - s * e2
+        w.gam[b, 1] = w.gam[j, 1] + ax * w.gam[j, 2] + s * e1 + c * e2

@@ -1,0 +1,141 @@
+"""The modal model's options: every effect is a named option, validated and documented here.
+
+A model assembles only the submodels its options ask for:
+
+- ``plasticity = "none"`` treats every beam as elastic and does no fibre work at all;
+  ``"fibre-grid"`` integrates the plastic force on an n1 x n2 cell grid for the beams
+  whose material is elastic-plastic (elastic beams still do no fibre work).
+- ``stiffening = "none"`` is the zero-order model (no foreshortening, no C, D, H terms);
+  ``"first-order"`` is the paper's model (C, D terms, foreshortening in the joints);
+  ``"full"`` forms M and Q by quadrature of the complete kinematics (conservative).
+- ``axial = "dynamic"`` integrates the axial modes; ``"quasi-static"`` solves them from
+  the axial equilibrium at every evaluation (no stiff axial frequencies to integrate);
+  ``"rigid"`` drops them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+from . import modes
+
+
+class OptionError(ValueError):
+    """An option has a value the model does not accept; ``key`` names the option."""
+
+    def __init__(self, key: str, message: str):
+        super().__init__(f"{key}: {message}")
+        self.key = key
+        self.message = message
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    default: Any
+    doc: str
+    choices: tuple = ()
+    kind: type | tuple = ()
+    minimum: float | None = None
+    exclusive_minimum: bool = False
+
+
+SPECS: dict[str, OptionSpec] = {
+    "plasticity": OptionSpec(
+        "fibre-grid", "plastic strain model of elastic-plastic beams", ("none", "fibre-grid")),
+    "grid": OptionSpec(
+        (20, 10), "plastic cells [n1 along x, n2 through the height] (paper: [20, 10])", kind=tuple),
+    "stiffening": OptionSpec(
+        "first-order", "geometric stiffening level", ("none", "first-order", "full")),
+    "axial": OptionSpec(
+        "dynamic", "treatment of the axial modes", ("dynamic", "quasi-static", "rigid")),
+    "axial_modes": OptionSpec(3, "number of axial modes (ignored when axial = rigid)", kind=int, minimum=1),
+    "transverse_modes": OptionSpec(3, "number of transverse modes", kind=int, minimum=1),
+    "axial_family": OptionSpec("fixed-free", "axial mode family", modes.AXIAL_FAMILIES),
+    "transverse_family": OptionSpec(
+        "simply-supported", "transverse mode family (cantilever for a beam clamped to its frame)",
+        modes.TRANSVERSE_FAMILIES),
+    "integrator": OptionSpec(
+        "dopri5", "time integrator: adaptive explicit Dormand-Prince 5(4), or implicit Radau IIA (stiff)",
+        ("dopri5", "radau")),
+    "rtol": OptionSpec(1e-7, "relative error tolerance of the integrator", kind=float, minimum=0.0,
+                       exclusive_minimum=True),
+    "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
+                       exclusive_minimum=True),
+    "max_step": OptionSpec(0.0, "largest step in s (0: only the output interval limits it)", kind=float,
+                           minimum=0.0),
+    "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
+                                    kind=int, minimum=8),
+    "quasi_static_iterations": OptionSpec(
+        3, "fixed-point passes that solve the quasi-static axial equilibrium", kind=int, minimum=1),
+}
+
+
+@dataclass(frozen=True)
+class ModalOptions:
+    plasticity: str = SPECS["plasticity"].default
+    grid: tuple = SPECS["grid"].default
+    stiffening: str = SPECS["stiffening"].default
+    axial: str = SPECS["axial"].default
+    axial_modes: int = SPECS["axial_modes"].default
+    transverse_modes: int = SPECS["transverse_modes"].default
+    axial_family: str = SPECS["axial_family"].default
+    transverse_family: str = SPECS["transverse_family"].default
+    integrator: str = SPECS["integrator"].default
+    rtol: float = SPECS["rtol"].default
+    atol: float = SPECS["atol"].default
+    max_step: float = SPECS["max_step"].default
+    quadrature_points: int = SPECS["quadrature_points"].default
+    quasi_static_iterations: int = SPECS["quasi_static_iterations"].default
+
+    def __post_init__(self):
+        for f in fields(self):
+            object.__setattr__(self, f.name, validate_option(f.name, getattr(self, f.name)))
+
+    @property
+    def n_axial(self) -> int:
+        return 0 if self.axial == "rigid" else self.axial_modes
+
+    def as_dict(self) -> dict:
+        return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
+                for f in fields(self)}
+
+
+def validate_option(key: str, value):
+    """Return the value in canonical form, or raise OptionError naming the key and what is allowed."""
+    if key not in SPECS:
+        raise OptionError(key, f"unknown option; known options are {', '.join(sorted(SPECS))}")
+    spec = SPECS[key]
+    if spec.choices:
+        if value not in spec.choices:
+            raise OptionError(key, f"{value!r} is not allowed; choose one of {', '.join(map(repr, spec.choices))}")
+        return value
+    if key == "grid":
+        if (not isinstance(value, (list, tuple)) or len(value) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
+            raise OptionError(key, f"{value!r} must be two whole numbers [n1, n2]")
+        if min(value) < 1:
+            raise OptionError(key, f"{list(value)} must have n1 >= 1 and n2 >= 1")
+        return tuple(value)
+    if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if isinstance(value, bool) or not isinstance(value, spec.kind):
+        raise OptionError(key, f"{value!r} must be {'a whole number' if spec.kind is int else 'a number'}")
+    if spec.minimum is not None:
+        low_bad = value <= spec.minimum if spec.exclusive_minimum else value < spec.minimum
+        if low_bad:
+            op = ">" if spec.exclusive_minimum else ">="
+            raise OptionError(key, f"{value!r} must be {op} {spec.minimum}")
+    return value
+
+
+def documentation() -> str:
+    """A Markdown table of every option, for the README and ``beamval`` help."""
+    rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
+    for key, spec in SPECS.items():
+        allowed = " / ".join(spec.choices) if spec.choices else (
+            "[n1, n2], each >= 1" if key == "grid" else
+            f"{'integer' if spec.kind is int else 'number'}"
+            + (f" {'>' if spec.exclusive_minimum else '>='} {spec.minimum:g}" if spec.minimum is not None else ""))
+        default = list(spec.default) if isinstance(spec.default, tuple) else spec.default
+        rows.append(f"| `{key}` | `{default}` | {allowed} | {spec.doc} |")
+    return "\n".join(rows)

@@ -1,0 +1,121 @@
+"""The compared quantities (MODEL.md section 4) and the energies, and committing history.
+
+Row layout per beam b: [theta, omega, then per probe k: w, M, eps_p_bot, eps_p_top];
+then the system's E_kin, E_grav, E_elastic, E_plastic, E_load.
+"""
+import numpy as np
+from numba import njit
+
+from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
+from .equations import accelerations, beam_mass_and_forces
+from .joints import chain_kinematics
+from .stiffening import foreshortened_point
+
+ENERGY_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
+
+
+def beam_columns(n_probes: int) -> int:
+    return 2 + 4 * n_probes
+
+
+@njit(cache=True)
+def _state(d, t, y, hist, w):
+    """Solve for the full state (incl. quasi-static axial coordinates) and refresh the kinematics at it."""
+    accelerations(d, t, y, hist, w)
+    chain_kinematics(d, t, w.qm, w.vm, w)
+
+
+@njit(cache=True)
+def commit(t, y, ctx):
+    """An accepted step: plastic history and its work become the new starting point."""
+    d, hist_array, work_array = ctx
+    hist = hist_array[0]
+    w = work_array[0]
+    _state(d, t, y, hist, w)
+    for b in range(d.order.shape[0]):
+        bm = d.beams[b]
+        if bm.plastic:
+            work, _, _ = plasticity.grid_state(bm, w.p[b], hist.eps_p[b], w.eps_buf, True)
+            hist.plastic_work[0] += work
+            for k in range(bm.n_probes):
+                plasticity.probe_section(bm, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
+    nd = d.n_dyn
+    N = w.qm.shape[0]
+    hist.a_committed[:N - nd] = w.qm[nd:]
+
+
+@njit(cache=True)
+def sample(t, y, ctx, row):
+    d, hist_array, work_array = ctx
+    hist = hist_array[0]
+    w = work_array[0]
+    _state(d, t, y, hist, w)
+    nb = d.order.shape[0]
+    rho, rho_p = w.rho, w.rho_p
+    rho_r = w.point
+    rho_rp = w.point_p
+    n = d.n_modes
+    e_kin = e_grav = e_el = e_load = 0.0
+    e_pl = hist.plastic_work[0]
+    col = 0
+    for b in range(nb):
+        bm = d.beams[b]
+        p, v = w.p[b], w.p_dot[b]
+        th, thd = w.theta[b], w.theta_dot[b]
+        foreshortened_point(d.level, 0.0, bm.phi1_root, bm.phi2_root, bm.H_root, p, v, rho_r, rho_rp)
+        foreshortened_point(d.level, bm.length, bm.phi1_tip, bm.phi2_tip, bm.H_tip, p, v, rho, rho_p)
+        c1 = bm.length + rho[0] - rho_r[0]
+        c2 = rho[1] - rho_r[1]
+        c1d = c2d = 0.0
+        for k in range(n):
+            c1d += (rho_p[0, k] - rho_rp[0, k]) * v[k]
+            c2d += (rho_p[1, k] - rho_rp[1, k]) * v[k]
+        cc = c1 * c1 + c2 * c2
+        row[col] = th + np.arctan2(c2, c1)
+        row[col + 1] = thd + (c1 * c2d - c2 * c1d) / cc
+        col += 2
+        chord = np.sqrt(cc)
+        for k in range(bm.n_probes):
+            x = bm.probe_x[k]
+            foreshortened_point(d.level, x, bm.probe_phi1[k], bm.probe_phi2[k], bm.probe_H[k], p, v, rho, rho_p)
+            row[col] = ((x + rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
+            if bm.plastic:
+                row[col + 1] = plasticity.probe_section(bm, k, p, hist.probe_eps_p[b], False, w.probe_buf)
+                row[col + 2] = w.probe_buf[bm.n_layers]
+                row[col + 3] = w.probe_buf[bm.n_layers + 1]
+            else:
+                kappa = 0.0
+                for m in range(n):
+                    kappa += bm.probe_ddphi2[k, m] * p[m]
+                row[col + 1] = -bm.EI * kappa
+                row[col + 2] = 0.0
+                row[col + 3] = 0.0
+            col += 4
+        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, w.Mi, w.Qi)
+        nf = w.Mi.shape[0]
+        for i in range(nf):
+            vi = w.tau[b, i]
+            for c in range(w.vm.shape[0]):
+                vi += w.T[b, i, c] * w.vm[c]
+            w.vi[i] = vi
+        for i in range(nf):
+            for j in range(nf):
+                e_kin += 0.5 * w.vi[i] * w.Mi[i, j] * w.vi[j]
+        if d.level == stiffening.FULL:
+            e_grav += full_kinematics.gravity_potential(bm, d.gravity, w.r0[b], th, p)
+        else:
+            e_grav += floating_frame.gravity_potential(bm, d.gravity, w.r0[b], th, p)
+            if d.level == stiffening.FIRST_ORDER:
+                e_grav += stiffening.gravity_potential_correction(bm, d.gravity, th, p)
+        e_el += elasticity.energy(bm, p)
+        if bm.plastic:
+            work, p_fp, stored = plasticity.grid_state(bm, p, hist.eps_p[b], w.eps_buf, False)
+            e_pl += work
+            e_el += stored - p_fp
+        if d.n_loads > 0:
+            e_load += loads.potential(bm, b, d.loads, d.level, t, w.r0[b], th, p, rho, rho_p)
+    row[col] = e_kin
+    row[col + 1] = e_grav
+    row[col + 2] = e_el
+    row[col + 3] = e_pl
+    row[col + 4] = e_load

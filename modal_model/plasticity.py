@@ -1,0 +1,101 @@
+"""Fibre plasticity on the n1 x n2 cell grid (MODEL.md eq. 25 and 28), and probe fibres.
+
+The uniaxial law is elastic with linear kinematic hardening (modulus H; H = 0 is the
+paper's perfect plasticity): sigma = E (eps - eps_p), |sigma - H eps_p| <= sigma_y.
+Every evaluation maps from the last committed plastic strain; only an accepted step
+commits (``commit``), so a rejected or intermediate Runge-Kutta stage leaves no trace.
+
+Probe fibres sit exactly at chosen points (a section of layers at each probe x, plus
+the two surfaces); they run the same law but add no force.
+"""
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def return_map(eps, eps_p, E, sigma_y, H):
+    xi = E * (eps - eps_p) - H * eps_p
+    excess = abs(xi) - sigma_y
+    if excess <= 0.0:
+        return eps_p
+    return eps_p + np.sign(xi) * excess / (E + H)
+
+
+@njit(cache=True)
+def plastic_work(eps_p_old, eps_p_new, sigma_y, H):
+    """int sigma d eps_p along the increment (exact for a monotone increment)."""
+    return sigma_y * abs(eps_p_new - eps_p_old) + 0.5 * H * (eps_p_new**2 - eps_p_old**2)
+
+
+@njit(cache=True)
+def cell_strains(bm, p, i, out):
+    """Strain of the n2 cells of column i: eps = phi1'(x_i) p - y_j phi2''(x_i) p."""
+    axial = 0.0
+    curvature = 0.0
+    for k in range(p.shape[0]):
+        axial += bm.cell_dphi1[i, k] * p[k]
+        curvature += bm.cell_ddphi2[i, k] * p[k]
+    for j in range(bm.n2):
+        out[j] = axial - bm.cell_y[j] * curvature
+
+
+@njit(cache=True)
+def add_force(bm, p, eps_p_committed, Q, eps_buf):
+    """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map."""
+    E, sy, H = bm.E, bm.sigma_y, bm.hardening
+    w = bm.cell_dV * E
+    n = p.shape[0]
+    for i in range(bm.n1):
+        cell_strains(bm, p, i, eps_buf)
+        s0 = 0.0
+        s1 = 0.0
+        for j in range(bm.n2):
+            ep = return_map(eps_buf[j], eps_p_committed[i, j], E, sy, H)
+            s0 += ep
+            s1 += bm.cell_y[j] * ep
+        for k in range(n):
+            Q[3 + k] += w * (bm.cell_dphi1[i, k] * s0 - bm.cell_ddphi2[i, k] * s1)
+
+
+@njit(cache=True)
+def grid_state(bm, p, eps_p_committed, eps_buf, commit):
+    """Trial (or, with commit, committed) grid: returns (plastic work increment, p.f_p, 1/2 E eps_p^2 dV sum)."""
+    E, sy, H = bm.E, bm.sigma_y, bm.hardening
+    dV = bm.cell_dV
+    work = 0.0
+    p_fp = 0.0
+    stored = 0.0
+    for i in range(bm.n1):
+        cell_strains(bm, p, i, eps_buf)
+        for j in range(bm.n2):
+            old = eps_p_committed[i, j]
+            ep = return_map(eps_buf[j], old, E, sy, H)
+            work += dV * plastic_work(old, ep, sy, H)
+            p_fp += dV * E * eps_buf[j] * ep
+            stored += 0.5 * dV * E * ep * ep
+            if commit:
+                eps_p_committed[i, j] = ep
+    return work, p_fp, stored
+
+
+@njit(cache=True)
+def probe_section(bm, k, p, probe_committed, commit, out_eps_p):
+    """Moment M = b int sigma y dy at probe k; out_eps_p receives each probe fibre's plastic strain."""
+    E, sy, H = bm.E, bm.sigma_y, bm.hardening
+    axial = 0.0
+    curvature = 0.0
+    for m in range(p.shape[0]):
+        axial += bm.probe_dphi1[k, m] * p[m]
+        curvature += bm.probe_ddphi2[k, m] * p[m]
+    moment = 0.0
+    nl = bm.n_layers
+    for j in range(nl + 2):
+        y = bm.probe_y[j]
+        old = probe_committed[k, j]
+        ep = return_map(axial - y * curvature, old, E, sy, H)
+        out_eps_p[j] = ep
+        if j < nl:
+            moment += bm.probe_layer_w[j] * E * (axial - y * curvature - ep) * y
+        if commit:
+            probe_committed[k, j] = ep
+    return moment
