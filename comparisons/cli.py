@@ -1,0 +1,78 @@
+"""``beamval``: the suite's command line."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from modal_model.options import OptionError
+
+from . import bench, results
+from .runs import MODELS, run_scene
+from .scene import SceneError, load_scene
+
+
+def _run(args) -> int:
+    if args.out and len(args.scenes) > 1:
+        print("beamval run: --out names one file; give one scene with it", file=sys.stderr)
+        return 2
+    status = 0
+    for path in args.scenes:
+        scene = load_scene(path)
+        out, res = run_scene(scene, args.model, out=args.out, progress=not args.quiet)
+        if res.status != "ok":
+            print(f"{path}: {args.model} run stopped at t = {res.t_fail:.6g} s: {res.status}; "
+                  f"the {len(res.t)} samples computed so far are in {out}", file=sys.stderr)
+            status = 1
+        else:
+            print(f"{out}  ({res.stats['wall_time']:.2f} s wall, {res.stats['steps']} steps)")
+    return status
+
+
+def _export(args) -> int:
+    res = results.read_result(args.result)
+    results.export_csv(res, args.csv)
+    print(f"{args.csv}: {len(res.t)} rows, columns {', '.join(results.export_columns(res))}")
+    return 0
+
+
+def _bench(args) -> int:
+    rows = bench.bench_modal(duration=args.duration, repeat=args.repeat)
+    bench.print_table(rows)
+    bench.write_json(rows, args.json)
+    print(f"written {args.json}")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="beamval", description="Cross-validation of elasto-plastic beam models.")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run a model on one or more scene files and write HDF5 results")
+    r.add_argument("scenes", nargs="+", help="scene TOML files")
+    r.add_argument("--model", choices=MODELS, default="modal")
+    r.add_argument("--out", help="result file (default results/<scene>.<model>.h5)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=_run)
+    e = sub.add_parser("export", help="write a result file's time series as CSV (MODEL.md section 4 columns)")
+    e.add_argument("result")
+    e.add_argument("--csv", required=True)
+    e.set_defaults(func=_export)
+    b = sub.add_parser("bench", help="wall seconds per simulated second on the paper's scenes")
+    b.add_argument("--model", choices=MODELS, default="modal")
+    b.add_argument("--json", default="results/bench_modal.json")
+    b.add_argument("--duration", type=float, help="simulate this long instead of the scenes' duration")
+    b.add_argument("--repeat", type=int, default=1, help="best of this many runs")
+    b.set_defaults(func=_bench)
+    return p
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (SceneError, OptionError) as e:
+        print(f"beamval: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,33 @@
+"""A scene becomes the modal model's inputs: a System and ModalOptions."""
+from __future__ import annotations
+
+import modal_model as mm
+
+from .scene import Scene
+
+
+def modal_system(scene: Scene) -> mm.System:
+    index = {b.name: i for i, b in enumerate(scene.beams)}
+    beams = tuple(mm.Beam(b.length, b.width, b.height, b.youngs_modulus, b.density,
+                          yield_stress=b.yield_stress, hardening_modulus=b.hardening_modulus) for b in scene.beams)
+    joints = []
+    for j in scene.joints:
+        if j.type == "pin":
+            joints.append(mm.Pin(index[j.beam], j.at))
+        elif j.type == "hinge":
+            joints.append(mm.Hinge(index[j.parent], index[j.beam]))
+        else:
+            joints.append(mm.Clamp(index[j.beam], j.at, mm.RotationHistory(**j.rotation)))
+    loads = tuple(mm.EndLoad(index[ld.beam], ld.end, ld.force, ld.moment, ld.ramp_time) for ld in scene.loads)
+    return mm.System(beams=beams, joints=tuple(joints), loads=loads, gravity=scene.gravity,
+                     initial_angles=tuple(b.initial_angle for b in scene.beams),
+                     initial_angular_velocities=tuple(b.initial_angular_velocity for b in scene.beams))
+
+
+def modal_options(scene: Scene, **overrides) -> mm.ModalOptions:
+    return mm.ModalOptions(**{**scene.modal, **overrides})
+
+
+def run_modal(scene: Scene, progress=None, **overrides) -> mm.ModalResult:
+    return mm.simulate(modal_system(scene), scene.duration, scene.output_interval,
+                       modal_options(scene, **overrides), probes=scene.probes, progress=progress)

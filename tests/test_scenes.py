@@ -1,0 +1,40 @@
+"""Scene files are refused before any computation, with the file, the key and what is allowed."""
+from pathlib import Path
+
+import pytest
+
+from comparisons.scene import SceneError, load_scene, parse_scene
+
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
+BASE = (SCENES / "paper_single_epp.toml").read_text()
+
+
+def test_shipped_scenes_load():
+    for name in ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp"):
+        scene = load_scene(SCENES / f"{name}.toml")
+        assert scene.duration == 2.0 and scene.output_interval == 0.001
+    assert len(load_scene(SCENES / "paper_double_epp.toml").beams) == 2
+
+
+@pytest.mark.parametrize("edit, key, words", [
+    (lambda s: s.replace("length = 1.0", "lenght = 1.0"), "beams[0].lenght", "unknown key"),
+    (lambda s: s.replace("length = 1.0", "length = -1.0"), "beams[0].length", "> 0"),
+    (lambda s: s.replace("length = 1.0", 'length = "long"'), "beams[0].length", "number"),
+    (lambda s: s.replace("grid = [20, 10]", "grid = [20, 0]"), "modal.grid", "n2 >= 1"),
+    (lambda s: s.replace('axial = "dynamic"', 'axial = "wobbly"'), "modal.axial", "quasi-static"),
+    (lambda s: s.replace('beam = "link"', 'beam = "missing"'), "joints[0].beam", "names no beam"),
+    (lambda s: s.replace("duration = 2.0", ""), "scene.duration", "required"),
+])
+def test_bad_input_names_file_key_and_fix(tmp_path, edit, key, words):
+    path = tmp_path / "bad.toml"
+    path.write_text(edit(BASE))
+    with pytest.raises(SceneError) as err:
+        load_scene(path)
+    assert err.value.key == key
+    assert str(path) in str(err.value) and words in str(err.value)
+
+
+def test_beam_without_joint_is_refused():
+    text = BASE.replace('[[joints]]\ntype = "pin"\nbeam = "link"\nat = [0.0, 0.0]\n', "")
+    with pytest.raises(SceneError, match="has no joint"):
+        parse_scene(text, "x.toml")
