@@ -224,6 +224,19 @@ class Model:
         self.eps_p[:] = self.eps_p_trial
         self.beta_ref[:] = self.beta_trial
 
+    def dense_mass(self, q):
+        """Full consistent mass matrix over all DOFs at q (tests and small studies only)."""
+        self.evaluate(q, want_tangent=False)
+        band = np.zeros((self.ndof, 2 * self.ndof - 1))
+        z = np.zeros(self.ndof)
+        inertia_force(self.idata, q, z, z, np.zeros(self.ndof), band,
+                      np.arange(self.ndof, dtype=np.int64), self.ndof - 1, True, False)
+        M = np.zeros((self.ndof, self.ndof))
+        for i in range(self.ndof):
+            for j in range(self.ndof):
+                M[i, j] = band[i, j - i + self.ndof - 1]
+        return M
+
     def dense_tangent(self, q):
         """Full tangent over all DOFs (tests and small studies only)."""
         saved = (self.dof_free, self.bw, self.band)

@@ -6,21 +6,21 @@ import time
 
 import numpy as np
 
-from .api import FEOptions, FEResult, System
+from .api import FEOptions, FEResult, SimulationError, System
 from .assembly import Model
 from .banded import band_solve
-from .problem import beam_accept, beam_residual
+from .problem import beam_residual
 from .integrator import AlphaParameters, integrate_steps
-from .outputs import MidspanProbes, column_names
+from .outputs import column_names, make_probe_data, record_outputs
 
 
 class BeamProblem:
     """Loads, prescribed motion and the compiled residual of the beam model."""
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model, probe_data):
         self.model = model
         self.free = model.free
-        self.pdata = (model.element_data(), model.idata)
+        self.pdata = (model.element_data(), model.idata, probe_data)
         self._t_ext = None
         self._f_ext = None
         # force scale for the residual test: the weight of the heaviest node, or the loads
@@ -42,7 +42,7 @@ class BeamProblem:
 
     def full_residual(self, q, v, qdd, t):
         f = np.zeros_like(q)
-        beam_residual(self.pdata, q, v, qdd, 0.0, f, self.model.band)
+        beam_residual(self.pdata, q, v, qdd, 0.0, True, f, self.model.band)
         return f - self.f_ext(t)
 
 
@@ -53,7 +53,7 @@ def initial_acceleration(problem, q, v, t):
     problem.impose(t, q, v, qdd)
     f = np.zeros_like(q)
     m.band[:] = 0.0
-    beam_residual(problem.pdata, q, v, qdd, 0.0, f, m.band)
+    beam_residual(problem.pdata, q, v, qdd, 0.0, True, f, m.band)
     rhs = (problem.f_ext(t) - f)[problem.free]
     if not band_solve(m.band, m.bw, rhs):
         raise ValueError("singular mass matrix")
@@ -65,22 +65,23 @@ def simulate(system: System, duration: float, output_interval: float, options: F
              progress=None, raise_on_failure: bool = False) -> FEResult:
     """Time history of the system from its rigid initial state.
 
-    Steps of options.dt run in compiled chunks between output times; a step whose
-    Newton iteration fails is retried as 2, 4, ... sub-steps (up to max_step_cuts
-    halvings). A failure that persists ends the run: the result keeps everything up to
-    the last converged step, status says when and why (raise_on_failure=True raises
-    SimulationError carrying it as .result instead)."""
+    Steps of options.dt run in compiled chunks that also record the outputs every
+    output_interval (rounded to whole steps). A step whose Newton iteration fails is
+    retried as 2, 4, ... sub-steps (up to max_step_cuts halvings). A failure that
+    persists ends the run: the result keeps everything up to the last converged
+    step and its status says when and why (raise_on_failure=True raises
+    SimulationError carrying that result as .result instead)."""
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)
-    problem = BeamProblem(model)
     params = AlphaParameters.from_rho_inf(options.rho_inf)
-    probes = MidspanProbes(model)
-    problem.pdata = (model.element_data(), model.idata, probes.data)
     nb = len(system.beams)
     dt = float(options.dt)
     n_steps = max(1, int(round(duration / dt)))
     stride = max(1, int(round(output_interval / dt)))
+    n_out = n_steps // stride + 3
+    probes = make_probe_data(model, n_out, options.keep_snapshots)
+    problem = BeamProblem(model, probes)
     length_scale = max(b.length for b in system.beams)
     increment_tol = options.newton_dtol * length_scale
     am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
@@ -92,7 +93,6 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     a = qdd.copy()
     f_res = problem.full_residual(q, v, qdd, 0.0) + problem.f_ext(0.0)
     model.evaluate(q, want_tangent=False)       # section buffers of the t = 0 state
-    V0 = model.energies_at(q, v)[1]
 
     presc_dofs = np.array([dof for dof, _ in model.prescribed], dtype=np.int64)
     patterns = np.array([pat for _, pat in model.load_patterns]).reshape(-1, model.ndof)
@@ -101,115 +101,75 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     power_prev[presc_dofs] = f_res[presc_dofs]
     counters = np.zeros(5)
 
-    names = column_names(nb)
-    rows, times, extra_rows = [], [], []
-    snaps = {"t": [], "points": [], "eps_p_sections": [], "eps_p_top_fibre": [], "eps_p_bot_fibre": []}
-    E_mech0 = None
-
-    def record(t):
-        nonlocal E_mech0
-        per_beam = probes.read(q, v, qdd)
-        Ek, V = model.energies_at(q, v)
-        Ee = float(model.energies[0])
-        Ep = float(probes.plastic_work[0])
-        Em = Ek + (V - V0) + Ee + Ep
-        if E_mech0 is None:
-            E_mech0 = Em
-        E_num = E_mech0 + counters[3] - Em
-        row = [x for vals in per_beam for x in vals]
-        rows.append(row + [Ek, V - V0, Ee, Ep, E_num, Em + E_num])
-        times.append(t)
-        extra_rows.append(list(probes.moment_recovered))
-        if options.keep_snapshots:
-            snaps["t"].append(t)
-            snaps["points"].append(np.stack([q[nd[:, :2]] for nd in model.node_dofs]))
-            snaps["eps_p_sections"].append(np.max(np.abs(model.eps_p), axis=2))
-            snaps["eps_p_top_fibre"].append(model.eps_p[:, :, -1].copy())
-            snaps["eps_p_bot_fibre"].append(model.eps_p[:, :, 0].copy())
-
     def step_inputs(t_ends):
         factors = np.array([[load.factor(t) for load, _ in model.load_patterns] for t in t_ends])
         factors = factors.reshape(len(t_ends), len(model.load_patterns))
         presc = np.zeros((len(t_ends), 3, presc_dofs.size))
-        for s_, t in enumerate(t_ends):
-            for k, (_, th, dth, ddth) in enumerate(model.prescribed_motion(t)):
-                presc[s_, :, k] = th, dth, ddth
+        if presc_dofs.size:
+            for s_, t in enumerate(t_ends):
+                for k, (_, th, dth, ddth) in enumerate(model.prescribed_motion(t)):
+                    presc[s_, :, k] = th, dth, ddth
         return factors, presc
 
-    def run(t_start, h, count):
+    def run(t_start, h, count, record_every, step_offset):
         t_ends = t_start + h * np.arange(1, count + 1)
         factors, presc = step_inputs(t_ends)
-        return integrate_steps(beam_residual, beam_accept, problem.pdata, model.free, q, v, qdd, a,
-                               h, count, am, af, gam, bet, f_ext_base, patterns, factors, presc_dofs,
-                               presc, res_tol, increment_tol, options.max_newton, f_res, model.band,
-                               model.bw, power_prev, counters)
+        return integrate_steps(problem.pdata, model.free, q, v, qdd, a, t_start, h, count,
+                                    record_every, step_offset, am, af, gam, bet, f_ext_base, patterns,
+                                    factors, presc_dofs, presc, res_tol, increment_tol,
+                                    options.max_newton, f_res, model.band, model.bw, power_prev,
+                                    counters)
+
+    def record(t):
+        record_outputs(problem.pdata, q, v, qdd, t, counters[3])
 
     record(0.0)
-    stats = {"steps": 0, "newton_iterations": 0, "step_cuts": 0, "max_newton_in_step": 0,
-             "rejected_steps": 0}
+    stats = {"step_cuts": 0, "rejected_steps": 0}
     status, t_fail = "ok", None
     last_progress = wall0
-    n_done = 0          # steps of size dt completed
+    n_done = 0                       # steps of size dt completed
     t_now = 0.0
+    chunk_max = max(stride, (2000 // stride) * stride)
     while n_done < n_steps:
-        chunk = min(stride - n_done % stride, n_steps - n_done)
-        done = run(n_done * dt, dt, chunk)
+        chunk = min(chunk_max, n_steps - n_done)
+        done = run(n_done * dt, dt, chunk, stride, n_done)
         n_done += done
         t_now = n_done * dt
         if done < chunk:
-            # retry the failed step in halves, quarters, ...
             stats["rejected_steps"] += 1
-            ok = False
-            for level in range(1, options.max_step_cuts + 1):
-                stats["step_cuts"] += 1
-                pieces = 2 ** level
-                h = dt / pieces
-                sub_done = run(t_now, h, pieces)
-                if sub_done == pieces:
-                    ok = True
-                    break
-                # keep the converged sub-steps and cut the rest of the step further
-                stats["rejected_steps"] += 1
-                t_now += sub_done * h
-                rest = dt - (t_now - n_done * dt)
-                if rest <= 1e-12 * dt:
-                    ok = True
-                    break
-                # the remainder is covered at the next level from the new start
-                dt_left = rest
-                for lev2 in range(level + 1, options.max_step_cuts + 1):
-                    stats["step_cuts"] += 1
-                    pieces2 = max(1, int(round(dt_left / (dt / 2 ** lev2))))
-                    h2 = dt_left / pieces2
-                    d2 = run(t_now, h2, pieces2)
-                    t_now += d2 * h2
-                    dt_left = dt - (t_now - n_done * dt)
-                    if d2 == pieces2 or dt_left <= 1e-12 * dt:
-                        ok = True
-                        break
-                    stats["rejected_steps"] += 1
-                break
-            if not ok:
+            ok = _retry_with_cuts(run, n_done, dt, options.max_step_cuts, stats)
+            if ok is not True:
+                t_now = ok
                 status = (f"failed at t = {t_now:.6g} s: Newton did not converge after "
                           f"{options.max_step_cuts} step halvings (last residual {counters[4]:.3e})")
                 t_fail = t_now
                 break
             n_done += 1
             t_now = n_done * dt
-        if n_done % stride == 0 or n_done == n_steps:
-            record(t_now)
+            if n_done % stride == 0:
+                record(t_now)
         if progress is not None:
             now = time.perf_counter()
             if now - last_progress > 0.25:
                 progress(t_now, n_steps * dt)
                 last_progress = now
-    if status != "ok":
-        record(t_now)    # the last converged state, so the partial result ends where the run did
+    if status != "ok" or n_done % stride != 0:
+        record(t_now)        # the last converged state ends the series
     if progress is not None:
         progress(t_now, n_steps * dt)
     wall = time.perf_counter() - wall0
-    data = np.array(rows, dtype=float)
-    series = {name: data[:, j] for j, name in enumerate(names)}
+
+    k = int(probes.count[0])
+    rows = probes.rows[:k]
+    names = column_names(nb)
+    series = {name: rows[:, 1 + j].copy() for j, name in enumerate(names[:6 * nb])}
+    c = 1 + 6 * nb
+    E_kin, V, E_el, E_pl, W_ext = (rows[:, c + i] for i in range(5))
+    E_grav = V - V[0]
+    E_mech = E_kin + E_grav + E_el + E_pl
+    E_num = E_mech[0] + W_ext - E_mech
+    series.update(E_kin=E_kin.copy(), E_grav=E_grav, E_elastic=E_el.copy(), E_plastic=E_pl.copy(),
+                  E_numerical=E_num, E_total=E_mech + E_num)
     stats["steps"] = int(counters[0])
     stats["newton_iterations"] = int(counters[1])
     stats["max_newton_in_step"] = int(counters[2])
@@ -220,21 +180,45 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     metadata = describe(model, options, params)
     snapshots = None
     if options.keep_snapshots:
-        snapshots = {k: np.asarray(v_) for k, v_ in snaps.items()}
-        snapshots["cells"] = [np.column_stack((np.arange(model.n_el_beam), np.arange(1, model.n_el_beam + 1)))
-                              for _ in range(nb)]
-        snapshots["section_x"] = model.sec_x.copy()
-        snapshots["element_beam"] = model.elem_beam.copy()
-    extra = {"W_ext": float(counters[3])}
-    er = np.array(extra_rows, dtype=float).reshape(len(times), nb)
-    for b in range(nb):
-        extra[f"M_mid_recovered_{b + 1}"] = er[:, b]
-    result = FEResult(t=np.asarray(times), series=series, stats=stats, status=status, t_fail=t_fail,
+        qs = probes.snap_q[:k]
+        snapshots = {
+            "t": rows[:, 0].copy(),
+            "points": np.stack([qs[:, nd[:, :2]] for nd in model.node_dofs], axis=1),
+            "node_rotations": np.stack([qs[:, nd[:, 2]] for nd in model.node_dofs], axis=1),
+            "eps_p_sections": probes.snap_eps_max[:k].copy(),
+            "eps_p_top_fibre": probes.snap_eps_top[:k].copy(),
+            "eps_p_bot_fibre": probes.snap_eps_bot[:k].copy(),
+            "cells": [np.column_stack((np.arange(model.n_el_beam), np.arange(1, model.n_el_beam + 1)))
+                      for _ in range(nb)],
+            "section_x": model.sec_x.copy(),
+            "element_beam": model.elem_beam.copy(),
+        }
+    extra = {"W_ext": W_ext.copy(), "V_grav_absolute": V.copy()}
+    result = FEResult(t=rows[:, 0].copy(), series=series, stats=stats, status=status, t_fail=t_fail,
                       metadata=metadata, snapshots=snapshots, extra=extra)
     if status != "ok" and raise_on_failure:
-        from .api import SimulationError
         raise SimulationError(status, result)
     return result
+
+
+def _retry_with_cuts(run, n_done, dt, max_cuts, stats):
+    """Covers the step [n_done dt, (n_done + 1) dt] with ever smaller sub-steps.
+    Returns True, or the time reached when even dt / 2^max_cuts fails."""
+    t_start = n_done * dt
+    t_now = t_start
+    t_end = t_start + dt
+    for level in range(1, max_cuts + 1):
+        stats["step_cuts"] += 1
+        h = dt / 2 ** level
+        pieces = int(round((t_end - t_now) / h))
+        if pieces < 1:
+            return True
+        done = run(t_now, h, pieces, 0, 0)
+        t_now += done * h
+        if done == pieces:
+            return True
+        stats["rejected_steps"] += 1
+    return t_now
 
 
 def describe(model, options, params):

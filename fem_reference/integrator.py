@@ -10,11 +10,16 @@ so outputs (moments, energies) are read at states that satisfy the equations
 and the plastic history is committed from such a state. Second order for every
 rho_inf in [0, 1]; rho_inf = 1 is the trapezoidal rule (no dissipation).
 
-The integrator knows nothing of beams. A problem supplies a compiled
-`residual(data, q, v, qdd, c, f, band)` that writes f = inertia + internal -
-configuration-dependent loads (all DOFs) and adds M + c K over the free DOFs into
-a band matrix; the integrator subtracts the nodal loads, solves, and iterates
-Newton on the true acceleration.
+The integrator knows nothing of beams. It calls three compiled hooks of the
+problem, bound by the import below (numba cannot cache functions that receive
+other functions as arguments, and a cache miss costs ~20 s of compilation per
+process): `residual(data, q, v, qdd, c, want_matrix, f, band)` writes f = inertia
++ internal - configuration-dependent loads (all DOFs) and, if asked, adds
+M + c K over the free DOFs into a band matrix; `accept(data, q, v)` commits
+history after a converged step; `record(data, q, v, qdd, t, work)` stores outputs.
+The integrator subtracts the nodal loads and iterates Newton on the true acceleration. The matrix is formed and factored
+at the first iteration of a step and reused while the residual falls at least
+tenfold per iteration (it changes little within a step); otherwise it is rebuilt.
 """
 from __future__ import annotations
 
@@ -23,7 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .banded import band_solve
+from .banded import band_factor, band_substitute
+from .outputs import record_outputs as record
+from .problem import beam_accept as accept
+from .problem import beam_residual as residual
 
 
 @dataclass
@@ -56,8 +64,8 @@ class State:
         return State(self.t, self.q.copy(), self.v.copy(), self.qdd.copy(), self.a.copy())
 
 
-@njit(cache=False)
-def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
+@njit(cache=True)
+def newton_step(data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
                 f_ext, presc_dofs, presc_q, presc_v, presc_a, res_tol, dtol, max_newton,
                 q, v, qdd, a, f_res, band, bw, rhs):
     """One step from (q_n, v_n, qdd_n, a_n), result in (q, v, qdd, a).
@@ -75,6 +83,8 @@ def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, be
     for i in range(n):
         qdd[i] = qdd_n[i]
     rn = np.inf
+    rn_prev = np.inf
+    factored = False
     for it in range(1, max_newton + 1):
         for i in range(n):
             a[i] = (af * qdd_n[i] - am * a_n[i]) / (1.0 - am) + a_fac * qdd[i]
@@ -86,8 +96,10 @@ def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, be
             v[d] = presc_v[k]
             qdd[d] = presc_a[k]
             a[d] = presc_a[k]
-        band[:, :] = 0.0
-        residual(data, q, v, qdd, c, f_res, band)
+        build = not factored
+        if build:
+            band[:, :] = 0.0
+        residual(data, q, v, qdd, c, build, f_res, band)
         rn = 0.0
         for i in range(nfree):
             d = free[i]
@@ -99,8 +111,18 @@ def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, be
                 rn = abs(r)
         if rn <= res_tol:
             return 1, it, rn
-        if not band_solve(band, bw, rhs):
-            return -1, it, rn
+        if build:
+            if not band_factor(band, bw):
+                return -1, it, rn
+            factored = True
+        elif rn > 0.1 * rn_prev:
+            # slow contraction (e.g. fibres changed state): rebuild the matrix now
+            band[:, :] = 0.0
+            residual(data, q, v, qdd, c, True, f_res, band)
+            if not band_factor(band, bw):
+                return -1, it, rn
+        rn_prev = rn
+        band_substitute(band, bw, rhs)
         dmax = 0.0
         for i in range(nfree):
             if abs(rhs[i]) > dmax:
@@ -112,15 +134,17 @@ def newton_step(residual, data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, be
     return 0, max_newton, rn
 
 
-@njit(cache=False)
-def integrate_steps(residual, accept, data, free, q, v, qdd, a, h, n_steps, am, af, gamma, beta,
-                    f_ext_base, load_patterns, load_factors, presc_dofs, presc, res_tol, dtol,
-                    max_newton, f_res, band, bw, power_prev, counters):
+@njit(cache=True)
+def integrate_steps(data, free, q, v, qdd, a, t0, h, n_steps, record_every,
+                    step_offset,
+                    am, af, gamma, beta, f_ext_base, load_patterns, load_factors, presc_dofs, presc,
+                    res_tol, dtol, max_newton, f_res, band, bw, power_prev, counters):
     """n_steps steps of size h from (q, v, qdd, a), advanced in place.
 
     load_factors[s, l] scales load_patterns[l] at the end of step s, presc[s, 0..2, k]
     are the prescribed values, rates and second rates at the end of step s. After each
-    converged step `accept(data, q, v)` commits the problem's history. power_prev holds
+    converged step `accept(data, q, v)` commits the problem's history, and every
+    record_every steps (counted from step_offset; 0: never) `record(data, q, v, qdd, t, external_work)` stores outputs. power_prev holds
     the generalised forces doing external work at the current state (nodal loads on free
     DOFs, the residual force i.e. load plus reaction on prescribed DOFs); the trapezoidal
     work of each step is added into counters[3].
@@ -144,7 +168,7 @@ def integrate_steps(residual, accept, data, free, q, v, qdd, a, h, n_steps, am, 
             fac = load_factors[s, l]
             for i in range(n):
                 f_ext[i] += fac * load_patterns[l, i]
-        code, its, rn = newton_step(residual, data, free, q, v, qdd, a, h, am, af, gamma, beta,
+        code, its, rn = newton_step(data, free, q, v, qdd, a, h, am, af, gamma, beta,
                                     f_ext, presc_dofs, presc[s, 0], presc[s, 1], presc[s, 2],
                                     res_tol, dtol, max_newton, q1, v1, qdd1, a1, f_res, band, bw,
                                     rhs)
@@ -171,4 +195,6 @@ def integrate_steps(residual, accept, data, free, q, v, qdd, a, h, n_steps, am, 
             qdd[i] = qdd1[i]
             a[i] = a1[i]
         counters[0] += 1
+        if record_every > 0 and (step_offset + s + 1) % record_every == 0:
+            record(data, q, v, qdd, t0 + (s + 1) * h, counters[3])
     return n_steps

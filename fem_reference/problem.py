@@ -9,15 +9,15 @@ from .inertia import inertia_force
 from .outputs import update_probes
 
 
-@njit(cache=False)
-def beam_residual(pdata, q, v, qdd, c, f, band):
+@njit(cache=True)
+def beam_residual(pdata, q, v, qdd, c, want_matrix, f, band):
     """f = inertia - gravity + internal force (all DOFs), band += M + c K (free DOFs)."""
     data, idata, pr = pdata
-    internal_evaluate(data, q, c, True, f, band)
-    inertia_force(idata, q, v, qdd, f, band, data.dof_free, data.bw, True, False)
+    internal_evaluate(data, q, c, want_matrix, f, band)
+    inertia_force(idata, q, v, qdd, f, band, data.dof_free, data.bw, want_matrix, False)
 
 
-@njit(cache=False)
+@njit(cache=True)
 def beam_accept(pdata, q, v):
     """History commit of a converged step: fibre plastic strains, chord angles, plastic
     work, then chord-angle tracking and probe fibres of the outputs."""
@@ -26,3 +26,4 @@ def beam_accept(pdata, q, v):
     data.beta_ref[:] = data.beta_out
     pr.plastic_work[0] += data.energies[1]
     update_probes(pr, q, data.sec_eps0, data.sec_kappa)
+
