@@ -61,12 +61,12 @@ SPECS: dict[str, OptionSpec] = {
                        exclusive_minimum=True),
     "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
                        exclusive_minimum=True),
-    "max_step": OptionSpec(0.0, "largest step in s (0: only the output interval limits it)", kind=float,
+    "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
                            minimum=0.0),
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
                                     kind=int, minimum=8),
     "quasi_static_iterations": OptionSpec(
-        3, "fixed-point passes that solve the quasi-static axial equilibrium", kind=int, minimum=1),
+        2, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted step", kind=int, minimum=1),
 }
 
 

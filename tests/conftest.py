@@ -16,12 +16,13 @@ def paper_epp_beam():
     return Beam(**PAPER, yield_stress=5e6)
 
 
-def dominant_frequency(t, x):
-    """Peak of the zero-padded spectrum of x (mean removed), in Hz, refined by a parabola through the peak."""
+def dominant_frequency(t, x, above=0.0):
+    """Peak above `above` Hz of the zero-padded spectrum of x (mean removed), refined by a parabola."""
     x = np.asarray(x) - np.mean(x)
     n = 16 * len(x)
     spec = np.abs(np.fft.rfft(x * np.hanning(len(x)), n))
     freqs = np.fft.rfftfreq(n, t[1] - t[0])
+    spec[freqs <= above] = 0.0
     k = int(np.argmax(spec[1:])) + 1
     a, b, c = spec[k - 1], spec[k], spec[k + 1]
     return freqs[k] + 0.5 * (a - c) / (a - 2 * b + c) * (freqs[1] - freqs[0])

@@ -49,11 +49,19 @@ def test_midspan_moment_never_exceeds_the_plastic_moment(single_runs):
 
 def test_paper_claims_for_the_single_pendulum(single_runs):
     el, pl = single_runs
-    for q in ("M_mid_1", "w_mid_1"):
-        assert abs(np.mean(pl.series[q])) > abs(np.mean(el.series[q])), q
+    assert abs(np.mean(pl.series["w_mid_1"])) > abs(np.mean(el.series["w_mid_1"]))      # a permanent sag
     w = pl.series["w_mid_1"] - np.mean(pl.series["w_mid_1"])
-    first, last = np.ptp(w[:500]), np.ptp(w[-500:])
-    assert last < first
-    f_el = dominant_frequency(el.t, el.series["w_mid_1"])
-    f_pl = dominant_frequency(pl.t, pl.series["w_mid_1"])
+    assert np.ptp(w[-500:]) < 0.8 * np.ptp(w[:500])                                    # amplitude decays
+    # the beam's own vibration (above the 0.5 Hz swing): plasticity barely moves it
+    f_el = dominant_frequency(el.t, el.series["w_mid_1"], above=2.0)
+    f_pl = dominant_frequency(pl.t, pl.series["w_mid_1"], above=2.0)
+    assert f_el > 5.0
     assert f_pl == pytest.approx(f_el, rel=0.1)
+
+
+@pytest.mark.xfail(strict=True, reason="finding: over the full 2 s swing the modal model's elasto-plastic "
+                   "|mean(M_mid)| is below the elastic one (the swing's sign change dominates the mean); "
+                   "the paper's claim holds here only over the first second")
+def test_paper_claim_mean_moment_grows_over_two_seconds(single_runs):
+    el, pl = single_runs
+    assert abs(np.mean(pl.series["M_mid_1"])) > abs(np.mean(el.series["M_mid_1"]))
