@@ -9,6 +9,7 @@ import numpy as np
 from .api import FEOptions, FEResult, SimulationError, System
 from .assembly import Model
 from .banded import band_solve
+from .energy import energy_series
 from .problem import beam_residual
 from .integrator import AlphaParameters, integrate_steps
 from .outputs import column_names, make_probe_data, record_outputs
@@ -165,11 +166,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     series = {name: rows[:, 1 + j].copy() for j, name in enumerate(names[:6 * nb])}
     c = 1 + 6 * nb
     E_kin, V, E_el, E_pl, W_ext = (rows[:, c + i] for i in range(5))
-    E_grav = V - V[0]
-    E_mech = E_kin + E_grav + E_el + E_pl
-    E_num = E_mech[0] + W_ext - E_mech
-    series.update(E_kin=E_kin.copy(), E_grav=E_grav, E_elastic=E_el.copy(), E_plastic=E_pl.copy(),
-                  E_numerical=E_num, E_total=E_mech + E_num)
+    series.update(energy_series(E_kin, V, E_el, E_pl, W_ext))
     stats["steps"] = int(counters[0])
     stats["newton_iterations"] = int(counters[1])
     stats["max_newton_in_step"] = int(counters[2])

@@ -1,6 +1,7 @@
 """Static equilibrium f_int(q) = lambda F_ref (gravity + end loads), load-stepped Newton.
 
-Load control steps lambda from 0 to load_factor; displacement control instead
+Gravity is the consistent load of the element's interpolated field (as in the
+dynamics). Load control steps lambda from 0 to load_factor; displacement control instead
 prescribes one DOF (a beam end's x, y or theta) in equal steps and solves for
 lambda with the bordered Newton update (passes limit points of the load). The
 plastic history and chord angles are committed after each converged step.
@@ -53,10 +54,13 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
     model = Model(system, options)
     ndof = model.ndof
     free = model.free
-    f_ref = model.external_force(time)
+    loads = model.external_force(time, gravity_factor=0.0)
+    has_gravity = bool(np.any(model.gravity != 0.0))
     q = model.q0.copy()
     for dof, th, _, _ in model.prescribed_motion(time):
         q[dof] = th
+    model.evaluate(q, want_tangent=False)
+    f_ref = loads + (model.gravity_load(q) if has_gravity else 0.0)
     fscale = max(float(np.max(np.abs(f_ref))), 1e-300)
     cdof = _control_dof(model, control) if control else None
     c_row = model.dof_free[cdof] if control else None
@@ -78,6 +82,10 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
         ok = False
         for it in range(options.max_newton * 2):
             f_int = model.evaluate(q_try, scale=1.0, want_tangent=True)
+            # gravity follows the element's field (forces and moments consistent with
+            # the dynamic model); its small configuration derivative is left out of K
+            if has_gravity:
+                f_ref = loads + model.gravity_load(q_try)
             r = (f_int - lam_try * f_ref)[free]
             if not np.all(np.isfinite(r)):
                 break

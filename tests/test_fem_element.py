@@ -197,3 +197,22 @@ def test_end_moment_limit_is_plastic_moment():
     # 20 layers: interface error O(1/20^2) of the moment
     assert np.max(np.abs(lam[plastic] - analytic)) < 3e-3
     assert 1 - lam[-1] == pytest.approx((kappa_y / kap[-1]) ** 2 / 3, abs=2e-3)
+
+
+def test_cantilever_under_weak_self_weight_matches_beam_theory():
+    beam = Beam(**STEEL)
+    EI, mu, l = beam.youngs_modulus * beam.second_moment, beam.mass_per_length, beam.length
+    g = 0.0981     # weak gravity keeps the response linear (w/l ~ 3e-4)
+    system = System([beam], [Clamp(0)], gravity=(0.0, -g))
+    res = static_solve(system, FEOptions(elements_per_beam=8), load_steps=2)
+    assert res.converged
+    q = mu * g
+    # consistent (work-equivalent) gravity makes the Hermite nodal values exact for a
+    # uniform load; geometric nonlinearity enters at O((w/l)^2) ~ 1e-7
+    assert res.points[0][-1, 1] == pytest.approx(-q * l ** 4 / (8 * EI), rel=1e-5)
+    assert res.node_rotations[0][-1] == pytest.approx(-q * l ** 3 / (6 * EI), rel=1e-5)
+    # hogging cantilever: u2'' < 0, so int sigma y dA = -EI u2'' = +q (l - x)^2 / 2; the
+    # linear-curvature element's end section is first order there (2% at 8 elements)
+    k = np.argmin(np.abs(res.section_x - 0.5 * l))
+    M_fe = res.section_moment.flat[k]
+    assert M_fe == pytest.approx(q * (0.5 * l) ** 2 / 2, rel=2e-2)
