@@ -99,6 +99,10 @@ class FEOptions:
     excites while keeping second order accuracy; 1.0 is non-dissipative.
     rotary_inertia: add the section's rotary inertia rho I, lumped per node
     (Rayleigh beam). Off by default: the Euler-Bernoulli model of MODEL.md has none.
+    mass: "consistent" is the corotational consistent inertia of the element's own
+    linear-axial / cubic-transverse field (see inertia.py); "lumped" is the constant
+    row-sum lumped mass in global coordinates, kept as an independent formulation that
+    must converge to the same answer (its chain rotary inertia is O(h^2) wrong).
     """
     elements_per_beam: int = 20
     fibre_layers: int = 20
@@ -112,6 +116,7 @@ class FEOptions:
     max_step_cuts: int = 8
     plasticity: bool = True
     rotary_inertia: bool = False
+    mass: str = "consistent"      # or "lumped" (needs rotary_inertia=True): for convergence studies
     keep_snapshots: bool = True
 
 

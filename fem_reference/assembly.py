@@ -152,8 +152,14 @@ class Model:
         xg, wg = gauss_legendre_01(4)
         self.gravity = g
         self.inertia_energies = np.zeros(2)
+        lumped = options.mass == "lumped"
+        if options.mass not in ("consistent", "lumped"):
+            raise ValueError("FEOptions.mass must be 'consistent' or 'lumped'")
+        if lumped and not options.rotary_inertia:
+            raise ValueError("mass='lumped' needs rotary_inertia=True (the rotations carry no other mass)")
         self.idata = InertiaData(self.elem_dofs, self.L0, self.elem_mu, xg, wg, g, self.rot_mass,
-                                 self.beta_trial, self.inertia_energies)
+                                 self.beta_trial, self.inertia_energies, lumped,
+                                 self.translation_mass, self.gravity_force)
 
     def element_data(self):
         """The arrays the compiled kernel reads, shared by reference with this model."""

@@ -233,11 +233,14 @@ def describe(model, options, params):
                        if options.fibre_layers % 2 == 0 else "midpoint layers")) if any_plastic
                    else "closed-form elastic section (EA, EI)",
         "section_points": "%d Gauss-Lobatto points per element" % options.section_points,
-        "mass": "corotational consistent inertia (Le, Battini & Hjiaj 2011): linear axial and cubic "
-                "transverse field in the chord frame, exact d'Alembert force incl. gyroscopic terms; "
-                "rigid-body inertia exact, bending inertia cubic-consistent; gravity consistent with the "
-                "same field" + (", plus lumped section rotary inertia rho I" if options.rotary_inertia
-                                else "; no section rotary inertia (Euler-Bernoulli)"),
+        "mass": ("corotational consistent inertia (after Le, Battini & Hjiaj 2011): the element's "
+                 "linear axial / cubic transverse field in the chord frame, exact d'Alembert force incl. "
+                 "gyroscopic terms; rigid-body inertia exact, bending inertia cubic-consistent; gravity "
+                 "consistent with the same field"
+                 if options.mass == "consistent" else
+                 "row-sum lumped translational mass and nodal weights in global coordinates (constant)")
+                + (", plus lumped section rotary inertia rho I" if options.rotary_inertia
+                   else "; no section rotary inertia (Euler-Bernoulli)"),
         "integrator": "generalised-alpha (Chung-Hulbert, Arnold-Bruls form), rho_inf = %g, "
                       "alpha_m = %.6g, alpha_f = %.6g, gamma = %.6g, beta = %.6g; a0 = M^-1 (F_ext - F_int)"
                       % (options.rho_inf, params.alpha_m, params.alpha_f, params.gamma, params.beta),

@@ -28,7 +28,8 @@ import numpy as np
 from numba import njit
 
 InertiaData = namedtuple("InertiaData", ["elem_dofs", "L0", "mu", "xi", "wq", "gravity",
-                                         "rot_mass", "beta", "energies"])
+                                         "rot_mass", "beta", "energies", "lumped", "node_mass",
+                                         "node_weight"])
 
 
 def gauss_legendre_01(n):
@@ -41,6 +42,9 @@ def inertia_force(idata, q, v, qdd, f, band, dof_free, bw, want_matrix, want_ene
     """Adds inertia minus gravity forces into f (all DOFs) and M into band (free DOFs).
     Chord angles are read from idata.beta (set by the internal force kernel for this q).
     want_energy: idata.energies[0] = kinetic energy, [1] = -int mu g . r dx."""
+    if idata.lumped:
+        _lumped_inertia(idata, q, v, qdd, f, band, dof_free, bw, want_matrix, want_energy)
+        return
     ne = idata.elem_dofs.shape[0]
     ng = idata.xi.size
     gx, gy = idata.gravity[0], idata.gravity[1]
@@ -154,6 +158,32 @@ def inertia_force(idata, q, v, qdd, f, band, dof_free, bw, want_matrix, want_ene
                 fi = dof_free[i]
                 if fi >= 0:
                     band[fi, bw] += rm[i]
+    if want_energy:
+        idata.energies[0] = ke
+        idata.energies[1] = vg
+
+
+@njit(cache=True)
+def _lumped_inertia(idata, q, v, qdd, f, band, dof_free, bw, want_matrix, want_energy):
+    """The alternative formulation: row-sum lumped translational mass and nodal weights
+    in global coordinates (constant, exact for rigid translation, O(h^2) for rotation of
+    the chain), nodal rotary inertia rho I (needed: the rotations carry no other mass)."""
+    m = idata.node_mass
+    w = idata.node_weight
+    ke = 0.0
+    vg = 0.0
+    for i in range(m.size):
+        mi = m[i] + idata.rot_mass[i]
+        if mi == 0.0 and w[i] == 0.0:
+            continue
+        f[i] += mi * qdd[i] - w[i]
+        if want_matrix:
+            fi = dof_free[i]
+            if fi >= 0:
+                band[fi, bw] += mi
+        if want_energy:
+            ke += 0.5 * mi * v[i] * v[i]
+            vg -= w[i] * q[i]
     if want_energy:
         idata.energies[0] = ke
         idata.energies[1] = vg
