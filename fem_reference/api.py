@@ -119,6 +119,16 @@ class FEOptions:
     mass: str = "consistent"      # or "lumped" (needs rotary_inertia=True): for convergence studies
     keep_snapshots: bool = True
 
+    @classmethod
+    def reference_resolution(cls, **overrides) -> "FEOptions":
+        """The resolution whose w_mid, M_mid and probe plastic strains of the paper's
+        single pendulum lie within 1% of peak of a run with twice the elements and half
+        the step (tests/test_fem_refinement.py). The plain defaults (20 elements,
+        dt = 1e-4 s) are the benchmark resolution: angles and deflections are converged
+        there, the midspan moment and plastic strain only to a few percent, because the
+        high bending modes the sudden release excites carry them."""
+        return cls(**{**dict(elements_per_beam=40, dt=1.25e-5), **overrides})
+
 
 @dataclass
 class FEResult:

@@ -221,10 +221,21 @@ def _retry_with_cuts(run, n_done, dt, max_cuts, stats):
 def describe(model, options, params):
     any_plastic = bool(np.any(model.elem_fibres))
     any_perfect = any(b.yield_stress is not None and b.hardening_modulus == 0.0 for b in model.system.beams)
-    notes = ("With perfect plasticity (H = 0) a plastic hinge localises in one element (double "
-             "pendulum, inner beam near midspan): the hinge's plastic strain does not converge under "
-             "mesh refinement while angles, deflections and moments do; a small hardening modulus "
-             "regularises it." if any_plastic and any_perfect and len(model.system.beams) > 1 else "")
+    notes = ["Angles and deflections converge fast under mesh and step refinement; the midspan "
+             "moment and the probe plastic strains converge slowly (about first order in dt at "
+             "these resolutions) because the high bending modes excited by the sudden release carry "
+             "them: FEOptions.reference_resolution() is within 1% of peak of a run with twice the "
+             "elements and half the step for the paper's single pendulum."]
+    if any_plastic and any_perfect and len(model.system.beams) > 1:
+        notes.append("With perfect plasticity (H = 0) a plastic hinge can localise (double pendulum, "
+                     "inner beam): the moment saturates at the section's plastic moment and the hinge's "
+                     "plastic strain does not converge under mesh refinement (it grows as the hinge "
+                     "element shrinks), while angles, deflections and moments do. A small hardening "
+                     "modulus (Beam.hardening_modulus) regularises it.")
+    elif any_plastic and not any_perfect:
+        notes.append("Linear kinematic hardening (H > 0) regularises plastic hinges: plastic strains "
+                     "converge under mesh refinement.")
+    notes = " ".join(notes)
     return {
         "formulation": "planar corotational Euler-Bernoulli beam (Crisfield; Battini & Pacoste), "
                        "chord angle tracked incrementally, linear local element with Hermite curvature",
