@@ -250,3 +250,24 @@ def test_xdmf_roundtrip(tmp_path):
         disp = pd["displacement"][:, :2]
         final = res.snapshots["points"][-1].reshape(-1, 2)
         assert np.allclose(points[:, :2] + disp, final)
+
+
+def test_mass_matrix_matches_scikit_fem_assembly_of_the_straight_beam():
+    from skfem import (Basis, BilinearForm, ElementLineHermite, ElementLineP1, MeshLine1, asm)
+    beam = Beam(**STEEL)
+    n, mu = 6, beam.mass_per_length
+    model = Model(System([beam], [], gravity=(0, 0)), FEOptions(elements_per_beam=n))
+    M = model.dense_mass(model.q0)
+    mesh = MeshLine1.init_tensor(np.linspace(0, beam.length, n + 1))
+    mass = BilinearForm(lambda u, v, w: mu * u * v)
+    M_axial = asm(mass, Basis(mesh, ElementLineP1())).toarray()
+    M_bend = asm(mass, Basis(mesh, ElementLineHermite(), intorder=8)).toarray()
+    nd = model.node_dofs[0]
+    # straight along +x at rest: x DOFs carry the linear axial field, (y, theta) the
+    # Hermite (u, u_x) field of the textbook consistent mass; the two do not couple
+    ax = nd[:, 0]
+    bend = np.empty(2 * (n + 1), dtype=int)
+    bend[0::2], bend[1::2] = nd[:, 1], nd[:, 2]
+    assert np.allclose(M[np.ix_(ax, ax)], M_axial, rtol=1e-12, atol=1e-15)
+    assert np.allclose(M[np.ix_(bend, bend)], M_bend, rtol=1e-12, atol=1e-15)
+    assert np.allclose(M[np.ix_(ax, bend)], 0.0, atol=1e-15)
