@@ -154,6 +154,10 @@ def simulate(system: System, duration: float, output_interval: float, options: F
             if now - last_progress > 0.25:
                 progress(t_now, n_steps * dt)
                 last_progress = now
+    if status != "ok":
+        # the failed attempt left its trial state in the section buffers: re-evaluate the
+        # last converged state (from the committed history) before recording it
+        model.evaluate(q, want_tangent=False)
     if status != "ok" or n_done % stride != 0:
         record(t_now)        # the last converged state ends the series
     if progress is not None:

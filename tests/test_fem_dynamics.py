@@ -271,3 +271,15 @@ def test_mass_matrix_matches_scikit_fem_assembly_of_the_straight_beam():
     assert np.allclose(M[np.ix_(ax, ax)], M_axial, rtol=1e-12, atol=1e-15)
     assert np.allclose(M[np.ix_(bend, bend)], M_bend, rtol=1e-12, atol=1e-15)
     assert np.allclose(M[np.ix_(ax, bend)], 0.0, atol=1e-15)
+
+
+def test_progress_callback_and_metadata():
+    calls = []
+    res = simulate(System([Beam(**STEEL)], [Pin(0)]), 0.05, 1e-2, FEOptions(elements_per_beam=4),
+                   progress=lambda t, t_end: calls.append((t, t_end)))
+    assert calls and calls[-1] == (pytest.approx(0.05), pytest.approx(0.05))
+    assert res.t == pytest.approx(np.linspace(0, 0.05, 6))
+    for key in ("formulation", "mass", "integrator", "energy", "convergence_notes"):
+        assert res.metadata[key]
+    assert set(res.series) == {"theta_1", "omega_1", "w_mid_1", "M_mid_1", "eps_p_bot_1", "eps_p_top_1",
+                               "E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"}
