@@ -65,3 +65,19 @@ def test_paper_claims_for_the_single_pendulum(single_runs):
 def test_paper_claim_mean_moment_grows_over_two_seconds(single_runs):
     el, pl = single_runs
     assert abs(np.mean(pl.series["M_mid_1"])) > abs(np.mean(el.series["M_mid_1"]))
+
+
+def test_energy_balance_with_plastic_work():
+    """Full kinematics, no axial modes: the only energy error left is the integrator's and the
+    stage-wise return map's (plastic strain frozen at the last accepted step inside a step)."""
+    system = System(beams=(Beam(**PAPER, yield_stress=SY),), joints=(Pin(0),))
+    res = simulate(system, 2.0, 1e-3, ModalOptions(stiffening="full", axial="rigid", rtol=1e-9, atol=1e-11))
+    s = res.series
+    drop = s["E_grav"][0] - s["E_grav"].min()
+    drift = np.max(np.abs(s["E_total"] - s["E_total"][0]))
+    assert s["E_plastic"][-1] > 1e-5 * drop                  # plastic work is really being done
+    # between accepted steps a sample maps from the step's start, so a sample may see up to one step's
+    # increment that the accepted step then does not make: far below the balance tolerance
+    assert np.min(np.diff(s["E_plastic"])) > -1e-6 * drop
+    print(f"elasto-plastic energy balance: drift {drift:.3e} J = {drift / drop:.2e} of the potential drop")
+    assert drift < 1e-4 * drop, f"energy balance off by {drift:.3e} J of {drop:.3f} J"
