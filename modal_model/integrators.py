@@ -36,7 +36,7 @@ D1, D3, D4, D5 = -12715105075 / 11282082432, 87487479700 / 32700410799, -1069076
 D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
 
 
-@njit(cache=True)
+@njit(cache=False)  # its callback-typed signature does not survive numba's cache reliably
 def dopri5_advance(rhs, on_accept, on_sample, ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
     """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
