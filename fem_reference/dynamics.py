@@ -231,11 +231,13 @@ def describe(model, options, params):
              "them: FEOptions.reference_resolution() is within 1% of peak of a run with twice the "
              "elements and half the step for the paper's single pendulum."]
     if any_plastic and any_perfect and len(model.system.beams) > 1:
-        notes.append("With perfect plasticity (H = 0) a plastic hinge can localise (double pendulum, "
-                     "inner beam): the moment saturates at the section's plastic moment and the hinge's "
-                     "plastic strain does not converge under mesh refinement (it grows as the hinge "
-                     "element shrinks), while angles, deflections and moments do. A small hardening "
-                     "modulus (Beam.hardening_modulus) regularises it.")
+        notes.append("With perfect plasticity (H = 0) the plastic zone of the double pendulum's inner "
+                     "beam near midspan does not converge under mesh refinement: the moment saturates at "
+                     "the section's plastic moment, curvature concentrates in the elements there, and "
+                     "successive refinements (10/20/40/80 elements) keep changing the midspan plastic "
+                     "strain by about a quarter of its peak, while angles, deflections and moments "
+                     "converge (their successive changes halve or better). A small hardening modulus "
+                     "(Beam.hardening_modulus) regularises it.")
     elif any_plastic and not any_perfect:
         notes.append("Linear kinematic hardening (H > 0) regularises plastic hinges: plastic strains "
                      "converge under mesh refinement.")
