@@ -283,3 +283,35 @@ def test_progress_callback_and_metadata():
         assert res.metadata[key]
     assert set(res.series) == {"theta_1", "omega_1", "w_mid_1", "M_mid_1", "eps_p_bot_1", "eps_p_top_1",
                                "E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"}
+
+
+def test_inertia_force_is_lagrangian_of_the_kinetic_energy():
+    """f_inertia(q, v, a) = M(q) a + (dM/dt) v - dT/dq with T = 1/2 v^T M(q) v, checked by
+    finite differences of T and of the momentum M(q) v on a bent, spinning element chain."""
+    rng = np.random.default_rng(4)
+    model = Model(System([Beam(**STEEL)], [], gravity=(0.0, 0.0), initial_angles=[2.7]),
+                  FEOptions(elements_per_beam=3))
+    q = model.q0 + rng.normal(size=model.ndof) * 1e-3
+    q[model.rotation_dofs] += rng.normal(size=model.rotation_dofs.size) * 0.05
+    v = rng.normal(size=model.ndof)
+    acc = rng.normal(size=model.ndof)
+
+    def inertia(qq, vv, aa):
+        model.evaluate(qq, want_tangent=False)
+        f = np.zeros(model.ndof)
+        model.inertia(qq, vv, aa, f)
+        return f
+
+    def momentum(qq):
+        return model.dense_mass(qq) @ v
+
+    def kinetic(qq):
+        return 0.5 * v @ model.dense_mass(qq) @ v
+
+    eps = 1e-6
+    Mdot_v = (momentum(q + eps * v) - momentum(q - eps * v)) / (2 * eps)
+    dTdq = np.array([(kinetic(q + eps * e) - kinetic(q - eps * e)) / (2 * eps) for e in np.eye(model.ndof)])
+    expected = model.dense_mass(q) @ acc + Mdot_v - dTdq
+    got = inertia(q, v, acc)
+    # central differences: O(eps^2) truncation and ~1e-10 relative round-off
+    assert np.max(np.abs(got - expected)) < 1e-6 * np.max(np.abs(expected))
