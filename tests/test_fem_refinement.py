@@ -69,26 +69,27 @@ def test_reference_resolution_within_one_percent_of_refined():
         assert _err(a, b, name) < 0.01, name
 
 
-def _inner_hinge_strain(result):
-    eb = result.snapshots["element_beam"]
-    return np.max(result.snapshots["eps_p_sections"][-1][eb == 0])
-
-
 @pytest.mark.parametrize("H", [0.0, 2.1e9])
-def test_double_pendulum_hinge(H):
+def test_double_pendulum_inner_plastic_zone(H):
+    """Measured (1.2 s, dt = 2.5e-5 s, successive changes relative to peak, meshes
+    10/20/40/80): H = 0: theta_2 7.9e-4/2.7e-4/5.7e-5, w_mid_1 2.4e-2/9.5e-3/2.4e-3,
+    M_mid_1 0.11/0.046/0.018, but eps_p_bot_1 0.33/0.25/0.24 (no convergence);
+    H = E/100: eps_p_bot_1 3.7e-2/1.3e-2/5.0e-3."""
     system = _double(H)
-    runs = {n: simulate(system, 1.2, 1e-3, FEOptions(elements_per_beam=n, dt=2.5e-5)) for n in (10, 20, 40)}
+    runs = {n: simulate(system, 1.2, 1e-3, FEOptions(elements_per_beam=n, dt=2.5e-5,
+                                                     keep_snapshots=False)) for n in (10, 20, 40)}
     assert all(r.ok for r in runs.values())
     # angles, deflections and moments converge under mesh refinement with or without hardening
     for name in ("theta_1", "theta_2", "w_mid_1", "M_mid_1"):
         d1, d2 = _err(runs[10], runs[20], name), _err(runs[20], runs[40], name)
-        assert d2 < d1, (name, d1, d2)
-    peaks = [_inner_hinge_strain(runs[n]) for n in (10, 20, 40)]
+        assert d2 < 0.6 * d1, (name, d1, d2)
+    d1 = _err(runs[10], runs[20], "eps_p_bot_1")
+    d2 = _err(runs[20], runs[40], "eps_p_bot_1")
     if H == 0.0:
-        # perfect plasticity: the hinge localises in one element, its strain grows with
-        # refinement instead of converging (MODEL.md section 3)
-        assert peaks[2] > 1.3 * peaks[1] > 1.3 ** 2 * peaks[0] * 0.9
+        # perfect plasticity: the inner beam's midspan plastic strain keeps changing by
+        # about a quarter of its peak with every refinement (MODEL.md section 3)
+        assert d2 > 0.15 and d2 > 0.6 * d1
         assert "does not converge" in runs[40].metadata["convergence_notes"]
     else:
-        # a small kinematic hardening regularises the hinge: successive changes shrink
-        assert abs(peaks[2] - peaks[1]) < 0.5 * abs(peaks[1] - peaks[0])
+        # a small kinematic hardening regularises it: the changes shrink like the others'
+        assert d2 < 0.5 * d1 and d2 < 0.03
