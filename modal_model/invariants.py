@@ -66,6 +66,7 @@ class BeamInvariants:
     D: np.ndarray
     K: np.ndarray
     H_tip: np.ndarray
+    N: np.ndarray            # N[i, k, j] = int mu phi1_i H_kj: the foreshortening's share of M_pp
 
 
 def gauss_on_beam(length: float, points: int):
@@ -101,4 +102,5 @@ def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48) -> Bea
         D=gram(dphi2, dphi2, 0.5 * wm * (l**2 - x**2)),
         K=ES * gram(dphi1, dphi1, w) + EI * gram(ddphi2, ddphi2, w),
         H_tip=gram(dphi2, dphi2, w),
+        N=np.einsum("g,gi,gkj->ikj", wm, phi1, shapes.foreshortening(x, points)),
     )

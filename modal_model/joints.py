@@ -72,7 +72,6 @@ def chain_kinematics(d, t, qm, vm, w):
         pj = w.p[j]
         vj = w.p_dot[j]
         vHv = foreshortened_point(d.level, pm.length, pm.phi1_tip, pm.phi2_tip, pm.H_tip, pj, vj, rho, rho_p)
-        rho[0] += pm.length
         c, s = np.cos(w.theta[j]), np.sin(w.theta[j])
         ax, ay = c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]          # A rho
         w.r0[b, 0] = w.r0[j, 0] + ax

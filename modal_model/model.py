@@ -31,7 +31,7 @@ def beam_dtype(n, nq, n1, n2, P, nl):
     fields += [(k, i8) for k in ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
                                  "n_probes", "n_layers")]
     fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,))]
-    fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES]
+    fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N", f8, (n, n, n))]
     fields += [("xq", f8, (nq,)), ("wq_mu", f8, (nq,)), ("phi1q", f8, (nq, n)), ("phi2q", f8, (nq, n)),
                ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n1, n)), ("cell_ddphi2", f8, (n1, n)),
                ("cell_y", f8, (n2,)), ("probe_x", f8, (P,))]
@@ -126,7 +126,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         rec["n_quad"] = nq if level == stiffening.FULL else 0
         rec["n1"], rec["n2"] = (n1, n2) if plastic[b] else (0, 0)
         rec["n_probes"], rec["n_layers"] = P, nl
-        for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip"):
+        for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "N"):
             rec[k] = getattr(inv, k)
         phi1, _, phi2, dphi2, _ = sh(np.array([0.0, l]))
         rec["phi1_root"], rec["phi1_tip"] = phi1

@@ -64,7 +64,7 @@ def sample(t, y, ctx, row):
         th, thd = w.theta[b], w.theta_dot[b]
         foreshortened_point(d.level, 0.0, bm.phi1_root, bm.phi2_root, bm.H_root, p, v, rho_r, rho_rp)
         foreshortened_point(d.level, bm.length, bm.phi1_tip, bm.phi2_tip, bm.H_tip, p, v, rho, rho_p)
-        c1 = bm.length + rho[0] - rho_r[0]
+        c1 = rho[0] - rho_r[0]
         c2 = rho[1] - rho_r[1]
         c1d = c2d = 0.0
         for k in range(n):
@@ -78,7 +78,7 @@ def sample(t, y, ctx, row):
         for k in range(bm.n_probes):
             x = bm.probe_x[k]
             foreshortened_point(d.level, x, bm.probe_phi1[k], bm.probe_phi2[k], bm.probe_H[k], p, v, rho, rho_p)
-            row[col] = ((x + rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
+            row[col] = ((rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
             if bm.plastic:
                 row[col + 1] = plasticity.probe_section(bm, k, p, hist.probe_eps_p[b], False, w.probe_buf)
                 row[col + 2] = w.probe_buf[bm.n_layers]

@@ -1,7 +1,11 @@
 """Geometric stiffening: the quadratic foreshortening u1 = s - 1/2 p^T H(x) p.
 
 First order (the paper's; Liu & Hong 2004): the mass term -A [p^T C ; 0] in M_rp,
-the centrifugal stiffening -theta'^2 D p and the gravity term -f1 C p in Q_p, and
+the axial-transverse mass coupling -(S + S^T), S_ik = int mu phi1_i (H p)_k, in M_pp
+(first order in p, missing from MODEL.md's M_pp = W11 + W22: derived from
+M_pp = int mu up^T up with up1 = phi1 - p^T H, and checked against the full
+kinematics in tests/test_modal_consistency.py), the centrifugal stiffening
+-theta'^2 D p and the gravity term -f1 C p in Q_p, and
 the foreshortening of a point's position (``foreshortened_point``) used by joints,
 loads and outputs.  Without these terms (the zero-order model) a fast-spinning beam
 diverges.  Full kinematics lives in ``full_kinematics.py``.
@@ -30,6 +34,15 @@ def add_first_order(bm, g, theta, p, theta_dot, M, Q):
         M[3 + k, 0] -= c * pC
         M[3 + k, 1] -= s * pC
         Q[3 + k] -= w2 * Dp + f1 * pC
+    N = bm.N
+    for i in range(n):
+        for k in range(n):
+            s_ik = 0.0
+            s_ki = 0.0
+            for j in range(n):
+                s_ik += N[i, k, j] * p[j]
+                s_ki += N[k, i, j] * p[j]
+            M[3 + i, 3 + k] -= s_ik + s_ki
 
 
 @njit(cache=True)
