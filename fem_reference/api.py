@@ -54,7 +54,9 @@ class Hinge:
 @dataclass
 class Clamp:
     """Root translations fixed at `at`; the root node's absolute tangent angle follows
-    rotation(t) -> (theta, dtheta_dt, d2theta_dt2). rotation None holds the initial angle."""
+    rotation(t) -> (theta, dtheta_dt, d2theta_dt2). rotation None holds the initial angle.
+    The beam's initial angle and angular velocity (System.initial_angles/...velocities)
+    should match rotation(0); a mismatch starts the beam bent at its root."""
     beam: int
     at: Sequence[float] = (0.0, 0.0)
     rotation: Optional[Callable[[float], tuple]] = None
