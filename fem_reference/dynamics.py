@@ -1,7 +1,6 @@
 """simulate(): generalised-alpha with Newton, step cuts, outputs and energies."""
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -12,7 +11,7 @@ from .banded import band_solve
 from .energy import energy_series
 from .problem import beam_residual
 from .integrator import AlphaParameters, integrate_steps
-from .outputs import column_names, make_probe_data, record_outputs
+from .outputs import beam_columns, column_names, make_probe_data, normalise_probes, record_outputs
 
 
 class BeamProblem:
@@ -63,7 +62,7 @@ def initial_acceleration(problem, q, v, t):
 
 
 def simulate(system: System, duration: float, output_interval: float, options: FEOptions = None,
-             progress=None, raise_on_failure: bool = False) -> FEResult:
+             progress=None, raise_on_failure: bool = False, probes=(0.5,)) -> FEResult:
     """Time history of the system from its rigid initial state.
 
     Steps of options.dt run in compiled chunks that also record the outputs every
@@ -71,7 +70,9 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     retried as 2, 4, ... sub-steps (up to max_step_cuts halvings). A failure that
     persists ends the run: the result keeps everything up to the last converged
     step and its status says when and why (raise_on_failure=True raises
-    SimulationError carrying that result as .result instead)."""
+    SimulationError carrying that result as .result instead). probes: positions along
+    each beam (fractions of its length) for w, M and probe-fibre plastic strains; 0.5 is
+    always recorded under the MODEL.md names, others as w_at_x_i, M_at_x_i, ..."""
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)
@@ -81,7 +82,8 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     n_steps = max(1, int(round(duration / dt)))
     stride = max(1, int(round(output_interval / dt)))
     n_out = n_steps // stride + 3
-    probes = make_probe_data(model, n_out, options.keep_snapshots)
+    probe_x = normalise_probes(probes)
+    probes = make_probe_data(model, n_out, options.keep_snapshots, probe_x)
     problem = BeamProblem(model, probes)
     length_scale = max(b.length for b in system.beams)
     increment_tol = options.newton_dtol * length_scale
@@ -166,9 +168,10 @@ def simulate(system: System, duration: float, output_interval: float, options: F
 
     k = int(probes.count[0])
     rows = probes.rows[:k]
-    names = column_names(nb)
-    series = {name: rows[:, 1 + j].copy() for j, name in enumerate(names[:6 * nb])}
-    c = 1 + 6 * nb
+    names = column_names(nb, probe_x)
+    n_beam_cols = beam_columns(len(probe_x)) * nb
+    series = {name: rows[:, 1 + j].copy() for j, name in enumerate(names[:n_beam_cols])}
+    c = 1 + n_beam_cols
     E_kin, V, E_el, E_pl, W_ext = (rows[:, c + i] for i in range(5))
     series.update(energy_series(E_kin, V, E_el, E_pl, W_ext))
     stats["steps"] = int(counters[0])
@@ -179,6 +182,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     stats["wall_per_simulated_second"] = wall / t_now if t_now > 0 else float("nan")
     stats["newton_per_step"] = stats["newton_iterations"] / max(stats["steps"], 1)
     metadata = describe(model, options, params)
+    metadata["probes"] = list(probe_x)
     snapshots = None
     if options.keep_snapshots:
         qs = probes.snap_q[:k]

@@ -2,12 +2,13 @@
 
 theta: chord angle tip - root, tracked from the last accepted value so it is
 continuous over any number of turns; omega from the nodal velocities,
-(d x d_dot)/|d|^2 with d = tip - root (no differencing); w_mid: deflection of the
-material point x = l/2 from the chord, along the chord turned +90 degrees, from
-the element's own cubic field; M_mid = int sigma y dA at x = l/2, averaged over
-the sections that sit there (the two element ends at a midspan node); probe
-fibres at (l/2, -h/2) and (l/2, +h/2) run the same return map on the strain there
-(average of those sections) and add no force.
+(d x d_dot)/|d|^2 with d = tip - root (no differencing). At each probe position
+(x = l/2 always, others on request): w, the deflection of that material point from
+the chord along the chord turned +90 degrees, from the element's own cubic field;
+M = int sigma y dA there, averaged over the sections that sit there (the two
+element ends at a node), or interpolated between the neighbouring sections; probe
+fibres at (x, -h/2) and (x, +h/2) run the same return map on the strain there and
+add no force.
 """
 from __future__ import annotations
 
@@ -21,57 +22,81 @@ from .inertia import inertia_force
 from .material import return_map
 
 ProbeData = namedtuple("ProbeData", [
-    "chord_ref", "root", "tip", "pe", "pk", "pn", "half", "E", "H", "sy", "plastic",
+    "chord_ref", "root", "tip", "pe", "pk", "pw", "half", "E", "H", "sy", "plastic",
     "eps_p_bot", "eps_p_top", "plastic_work", "w_elem", "w_xi",
     # output buffers
     "rows", "snap_q", "snap_eps_max", "snap_eps_top", "snap_eps_bot", "count", "scratch"])
 
-N_BEAM_COLUMNS = 6
+
+def beam_columns(n_probes):
+    return 2 + 4 * n_probes
 
 
-def midspan_locations(model):
-    """Per beam: the (element, section) pairs at x = l/2 and the element/xi holding l/2."""
-    sections, w_loc = [], []
-    for b, beam in enumerate(model.system.beams):
-        sl = slice(b * model.n_el_beam, (b + 1) * model.n_el_beam)
-        hits = np.argwhere(np.abs(model.sec_x[sl] - 0.5 * beam.length) <= 1e-9 * beam.length)
-        if hits.size == 0:
-            raise ValueError("no section sits at x = l/2: use an even number of elements per beam "
-                             "(or an odd section_points with an odd element count)")
-        sections.append([(b * model.n_el_beam + int(e), int(k)) for e, k in hits][:2])
-        x_nodes = model.node_x[b]
-        e_loc = int(np.clip(np.searchsorted(x_nodes, 0.5 * beam.length) - 1, 0, model.n_el_beam - 1))
-        xi = (0.5 * beam.length - x_nodes[e_loc]) / (x_nodes[e_loc + 1] - x_nodes[e_loc])
-        w_loc.append((b * model.n_el_beam + e_loc, xi))
-    return sections, w_loc
+def probe_sections(model, b, x):
+    """Two (element, section, weight) entries giving the section state at material x of
+    beam b: the sections sitting at x (averaged when x is a node between two elements),
+    else linear interpolation between the neighbouring sections of x's element."""
+    ne = model.n_el_beam
+    sl = slice(b * ne, (b + 1) * ne)
+    xs = model.sec_x[sl]
+    length = model.system.beams[b].length
+    hits = np.argwhere(np.abs(xs - x) <= 1e-9 * length)
+    if hits.size:
+        hits = hits[:2]
+        w = 1.0 / len(hits)
+        out = [(b * ne + int(e), int(k), w) for e, k in hits]
+        return out + [(out[0][0], out[0][1], 0.0)] * (2 - len(out))
+    x_nodes = model.node_x[b]
+    e = int(np.clip(np.searchsorted(x_nodes, x) - 1, 0, ne - 1))
+    k = int(np.clip(np.searchsorted(xs[e], x) - 1, 0, model.nq - 2))
+    s = (x - xs[e, k]) / (xs[e, k + 1] - xs[e, k])
+    return [(b * ne + e, k, 1.0 - s), (b * ne + e, k + 1, s)]
 
 
-def make_probe_data(model, n_out, keep_snapshots):
+def probe_element(model, b, x):
+    x_nodes = model.node_x[b]
+    e = int(np.clip(np.searchsorted(x_nodes, x) - 1, 0, model.n_el_beam - 1))
+    xi = (x - x_nodes[e]) / (x_nodes[e + 1] - x_nodes[e])
+    return b * model.n_el_beam + e, xi
+
+
+def normalise_probes(probes):
+    """Sorted unique fractions of the beam length, always including 0.5."""
+    probes = tuple(sorted(set((0.5,) + tuple(float(p) for p in probes))))
+    for p in probes:
+        if not 0.0 <= p <= 1.0:
+            raise ValueError(f"probe position {p} must lie in [0, 1] (a fraction of the beam length)")
+    return probes
+
+
+def make_probe_data(model, n_out, keep_snapshots, probes=(0.5,)):
     nb = len(model.system.beams)
-    sections, w_loc = midspan_locations(model)
-    pe = np.zeros((nb, 2), dtype=np.int64)
-    pk = np.zeros((nb, 2), dtype=np.int64)
-    pn = np.zeros(nb, dtype=np.int64)
-    for b, secs in enumerate(sections):
-        pn[b] = len(secs)
-        for i, (e, k) in enumerate(secs):
-            pe[b, i], pk[b, i] = e, k
+    P = len(probes)
+    pe = np.zeros((nb, P, 2), dtype=np.int64)
+    pk = np.zeros((nb, P, 2), dtype=np.int64)
+    pw = np.zeros((nb, P, 2))
+    w_elem = np.zeros((nb, P), dtype=np.int64)
+    w_xi = np.zeros((nb, P))
+    for b, beam in enumerate(model.system.beams):
+        for j, p in enumerate(probes):
+            for i, (e, k, w) in enumerate(probe_sections(model, b, p * beam.length)):
+                pe[b, j, i], pk[b, j, i], pw[b, j, i] = e, k, w
+            w_elem[b, j], w_xi[b, j] = probe_element(model, b, p * beam.length)
     beams = model.system.beams
     ns = n_out if keep_snapshots else 0
     return ProbeData(
         chord_ref=np.array(model.initial_angles, float),
         root=np.array([model.node_dofs[b][0, :2] for b in range(nb)], dtype=np.int64),
         tip=np.array([model.node_dofs[b][-1, :2] for b in range(nb)], dtype=np.int64),
-        pe=pe, pk=pk, pn=pn,
+        pe=pe, pk=pk, pw=pw,
         half=np.array([0.5 * bm.height for bm in beams]),
         E=np.array([bm.youngs_modulus for bm in beams]),
         H=np.array([bm.hardening_modulus for bm in beams]),
         sy=np.array([bm.yield_stress if bm.yield_stress is not None else np.inf for bm in beams]),
         plastic=np.array([bool(model.elem_fibres[b * model.n_el_beam]) for b in range(nb)]),
-        eps_p_bot=np.zeros(nb), eps_p_top=np.zeros(nb), plastic_work=np.zeros(1),
-        w_elem=np.array([e for e, _ in w_loc], dtype=np.int64),
-        w_xi=np.array([xi for _, xi in w_loc]),
-        rows=np.zeros((n_out, 1 + N_BEAM_COLUMNS * nb + 5)),
+        eps_p_bot=np.zeros((nb, P)), eps_p_top=np.zeros((nb, P)), plastic_work=np.zeros(1),
+        w_elem=w_elem, w_xi=w_xi,
+        rows=np.zeros((n_out, 1 + beam_columns(P) * nb + 5)),
         snap_q=np.zeros((ns, model.ndof)),
         snap_eps_max=np.zeros((ns, model.ne, model.nq)),
         snap_eps_top=np.zeros((ns, model.ne, model.nq)),
@@ -83,22 +108,25 @@ def make_probe_data(model, n_out, keep_snapshots):
 @njit(cache=True)
 def update_probes(pr, q, sec_eps0, sec_kappa):
     """Once per accepted step: chord tracking and the probe fibres' return map."""
-    for b in range(pr.chord_ref.size):
+    nb, P = pr.eps_p_bot.shape
+    for b in range(nb):
         dx = q[pr.tip[b, 0]] - q[pr.root[b, 0]]
         dy = q[pr.tip[b, 1]] - q[pr.root[b, 1]]
         a = math.atan2(dy, dx) - pr.chord_ref[b]
         pr.chord_ref[b] += a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
         if pr.plastic[b]:
-            eps0 = 0.0
-            kap = 0.0
-            for i in range(pr.pn[b]):
-                eps0 += sec_eps0[pr.pe[b, i], pr.pk[b, i]]
-                kap += sec_kappa[pr.pe[b, i], pr.pk[b, i]]
-            eps0 /= pr.pn[b]
-            kap /= pr.pn[b]
-            h2 = pr.half[b]
-            _, pr.eps_p_bot[b], _ = return_map(eps0 + h2 * kap, pr.eps_p_bot[b], pr.E[b], pr.H[b], pr.sy[b])
-            _, pr.eps_p_top[b], _ = return_map(eps0 - h2 * kap, pr.eps_p_top[b], pr.E[b], pr.H[b], pr.sy[b])
+            for j in range(P):
+                eps0 = 0.0
+                kap = 0.0
+                for i in range(2):
+                    w = pr.pw[b, j, i]
+                    eps0 += w * sec_eps0[pr.pe[b, j, i], pr.pk[b, j, i]]
+                    kap += w * sec_kappa[pr.pe[b, j, i], pr.pk[b, j, i]]
+                h2 = pr.half[b]
+                _, pr.eps_p_bot[b, j], _ = return_map(eps0 + h2 * kap, pr.eps_p_bot[b, j], pr.E[b],
+                                                      pr.H[b], pr.sy[b])
+                _, pr.eps_p_top[b, j], _ = return_map(eps0 - h2 * kap, pr.eps_p_top[b, j], pr.E[b],
+                                                      pr.H[b], pr.sy[b])
 
 
 @njit(cache=True)
@@ -112,7 +140,8 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
         return
     row = pr.rows[k]
     row[0] = t
-    nb = pr.chord_ref.size
+    nb, P = pr.eps_p_bot.shape
+    ncol = 2 + 4 * P
     for b in range(nb):
         x0, y0 = q[pr.root[b, 0]], q[pr.root[b, 1]]
         dx = q[pr.tip[b, 0]] - x0
@@ -120,33 +149,32 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
         dvx = v[pr.tip[b, 0]] - v[pr.root[b, 0]]
         dvy = v[pr.tip[b, 1]] - v[pr.root[b, 1]]
         theta = pr.chord_ref[b]
-        omega = (dx * dvy - dy * dvx) / (dx * dx + dy * dy)
-        # the material point x = l/2 from its element's cubic field in that element's chord frame
-        e = pr.w_elem[b]
-        xi = pr.w_xi[b]
-        d = data.elem_dofs[e]
-        beta = data.beta_out[e]
-        L = data.L0[e]
-        th1 = q[d[2]] - beta
-        th2 = q[d[5]] - beta
-        wl = L * ((xi - 2 * xi * xi + xi ** 3) * th1 + (xi ** 3 - xi * xi) * th2)
-        rx = q[d[0]] + xi * (q[d[3]] - q[d[0]]) - wl * math.sin(beta)
-        ry = q[d[1]] + xi * (q[d[4]] - q[d[1]]) + wl * math.cos(beta)
-        w_mid = -(rx - x0) * math.sin(theta) + (ry - y0) * math.cos(theta)
-        M = 0.0
-        for i in range(pr.pn[b]):
-            M += data.sec_M[pr.pe[b, i], pr.pk[b, i]]
-        M /= pr.pn[b]
-        c = 1 + N_BEAM_COLUMNS * b
+        c = 1 + ncol * b
         row[c] = theta
-        row[c + 1] = omega
-        row[c + 2] = w_mid
-        row[c + 3] = M
-        row[c + 4] = pr.eps_p_bot[b]
-        row[c + 5] = pr.eps_p_top[b]
+        row[c + 1] = (dx * dvy - dy * dvx) / (dx * dx + dy * dy)
+        for j in range(P):
+            # the material point from its element's cubic field in that element's chord frame
+            e = pr.w_elem[b, j]
+            xi = pr.w_xi[b, j]
+            d = data.elem_dofs[e]
+            beta = data.beta_out[e]
+            L = data.L0[e]
+            th1 = q[d[2]] - beta
+            th2 = q[d[5]] - beta
+            wl = L * ((xi - 2 * xi * xi + xi ** 3) * th1 + (xi ** 3 - xi * xi) * th2)
+            rx = q[d[0]] + xi * (q[d[3]] - q[d[0]]) - wl * math.sin(beta)
+            ry = q[d[1]] + xi * (q[d[4]] - q[d[1]]) + wl * math.cos(beta)
+            M = 0.0
+            for i in range(2):
+                M += pr.pw[b, j, i] * data.sec_M[pr.pe[b, j, i], pr.pk[b, j, i]]
+            cj = c + 2 + 4 * j
+            row[cj] = -(rx - x0) * math.sin(theta) + (ry - y0) * math.cos(theta)
+            row[cj + 1] = M
+            row[cj + 2] = pr.eps_p_bot[b, j]
+            row[cj + 3] = pr.eps_p_top[b, j]
     pr.scratch[:] = 0.0
     inertia_force(idata, q, v, qdd, pr.scratch, np.zeros((1, 1)), data.dof_free, 0, False, True)
-    c = 1 + N_BEAM_COLUMNS * nb
+    c = 1 + ncol * nb
     row[c] = idata.energies[0]
     row[c + 1] = idata.energies[1]
     row[c + 2] = data.energies[0]
@@ -168,8 +196,16 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
     pr.count[0] = k + 1
 
 
-def column_names(n_beams):
+def column_names(n_beams, probes=(0.5,)):
+    """MODEL.md section 4 names; an extra probe at fraction x adds w_at_x_i, M_at_x_i,
+    eps_p_bot_at_x_i and eps_p_top_at_x_i (the modal model's naming)."""
     names = []
     for i in range(1, n_beams + 1):
-        names += [f"theta_{i}", f"omega_{i}", f"w_mid_{i}", f"M_mid_{i}", f"eps_p_bot_{i}", f"eps_p_top_{i}"]
+        names += [f"theta_{i}", f"omega_{i}"]
+        for x in probes:
+            if x == 0.5:
+                names += [f"w_mid_{i}", f"M_mid_{i}", f"eps_p_bot_{i}", f"eps_p_top_{i}"]
+            else:
+                tag = f"at_{x:g}"
+                names += [f"w_{tag}_{i}", f"M_{tag}_{i}", f"eps_p_bot_{tag}_{i}", f"eps_p_top_{tag}_{i}"]
     return names + ["E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"]

@@ -315,3 +315,20 @@ def test_inertia_force_is_lagrangian_of_the_kinetic_energy():
     got = inertia(q, v, acc)
     # central differences: O(eps^2) truncation and ~1e-10 relative round-off
     assert np.max(np.abs(got - expected)) < 1e-6 * np.max(np.abs(expected))
+
+
+def test_extra_probes_follow_the_modal_naming_and_agree_with_nodes():
+    beam = Beam(**STEEL, yield_stress=5e6)
+    system = System([beam], [Pin(0)])
+    opts = FEOptions(elements_per_beam=20)
+    res = simulate(system, 0.2, 1e-2, opts, probes=(0.25, 0.5, 0.2625))
+    base = simulate(system, 0.2, 1e-2, opts)
+    assert {"w_at_0.25_1", "M_at_0.25_1", "eps_p_bot_at_0.25_1", "eps_p_top_at_0.25_1",
+            "w_at_0.2625_1"} <= set(res.series)
+    for name in ("w_mid_1", "M_mid_1", "eps_p_bot_1"):
+        assert np.array_equal(res.series[name], base.series[name])
+    # x = 0.25 l is a node; 0.2625 l is the middle section of the next element: both
+    # sit on sections, and deflection and moment vary smoothly between them
+    assert np.max(np.abs(res.series["w_at_0.2625_1"] - res.series["w_at_0.25_1"])) < \
+        0.2 * np.max(np.abs(res.series["w_at_0.25_1"]))
+    assert np.max(np.abs(res.series["eps_p_bot_at_0.25_1"])) > 0
