@@ -216,3 +216,20 @@ def test_cantilever_under_weak_self_weight_matches_beam_theory():
     k = np.argmin(np.abs(res.section_x - 0.5 * l))
     M_fe = res.section_moment.flat[k]
     assert M_fe == pytest.approx(q * (0.5 * l) ** 2 / 2, rel=2e-2)
+
+
+def test_kinematic_hardening_cycle_closed_form():
+    """Strain 0 -> 3 eps_y -> -3 eps_y in single steps (the return map is exact for a
+    linear path): Prager hardening shifts the reverse yield to sigma = H eps_p - sigma_y."""
+    E, H, sy = 2.1e11, 2.1e10, 5e6
+    ey = sy / E
+    s1, ep1, t1 = return_map(3 * ey, 0.0, E, H, sy)
+    assert ep1 == pytest.approx(2 * sy / (E + H), rel=1e-14)
+    assert s1 == pytest.approx(sy + E * H / (E + H) * 2 * ey, rel=1e-12)
+    assert t1 == pytest.approx(E * H / (E + H), rel=1e-14)
+    s2, ep2, _ = return_map(-3 * ey, ep1, E, H, sy)
+    assert ep2 == pytest.approx(-2 * sy / (E + H), rel=1e-12)
+    assert s2 - H * ep2 == pytest.approx(-sy, rel=1e-12)
+    # a small reversal stays elastic inside the shifted yield surface
+    s3, ep3, t3 = return_map(3 * ey - 1.9 * ey, ep1, E, H, sy)
+    assert ep3 == ep1 and t3 == E
