@@ -9,7 +9,7 @@ from .scene import load_scene
 from .to_modal import run_modal
 
 PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
-CHEAPEST_MODAL = {"axial": "quasi-static"}
+CHEAPEST_MODAL = {"axial": "quasi-static", "rtol": 1e-6, "atol": 1e-8}
 
 
 def scenes_dir() -> Path:

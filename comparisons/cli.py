@@ -36,10 +36,18 @@ def _export(args) -> int:
 
 
 def _bench(args) -> int:
+    json_path = args.json or f"results/bench_{args.model}.json"
+    if args.model == "fem":
+        from fem_reference.benchmark import format_benchmark, run_benchmark
+        report = run_benchmark(duration=args.duration)
+        print(format_benchmark(report))
+        bench.write_json(report, json_path)
+        print(f"written {json_path}")
+        return 0
     rows = bench.bench_modal(duration=args.duration, repeat=args.repeat)
     bench.print_table(rows)
-    bench.write_json(rows, args.json)
-    print(f"written {args.json}")
+    bench.write_json(rows, json_path)
+    print(f"written {json_path}")
     return 0
 
 
@@ -58,7 +66,7 @@ def parser() -> argparse.ArgumentParser:
     e.set_defaults(func=_export)
     b = sub.add_parser("bench", help="wall seconds per simulated second on the paper's scenes")
     b.add_argument("--model", choices=MODELS, default="modal")
-    b.add_argument("--json", default="results/bench_modal.json")
+    b.add_argument("--json", help="where to write the figures (default results/bench_<model>.json)")
     b.add_argument("--duration", type=float, help="simulate this long instead of the scenes' duration")
     b.add_argument("--repeat", type=int, default=1, help="best of this many runs")
     b.set_defaults(func=_bench)

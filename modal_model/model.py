@@ -37,11 +37,11 @@ def beam_dtype(n, nq, n1, n2, P, nl):
                ("cell_y", f8, (n2,)), ("probe_x", f8, (P,))]
     fields += [(k, f8, (P, n)) for k in ("probe_phi1", "probe_phi2", "probe_dphi1", "probe_ddphi2")]
     fields += [("probe_H", f8, (P, n, n)), ("probe_y", f8, (nl + 2,)), ("probe_layer_w", f8, (nl,))]
-    return np.dtype(fields)
+    return np.dtype(fields, align=True)
 
 
 LOAD_DTYPE = np.dtype([("beam", np.int64), ("at_tip", np.int64), ("force", np.float64, (2,)),
-                       ("moment", np.float64), ("ramp", np.float64)])
+                       ("moment", np.float64), ("ramp", np.float64)], align=True)
 
 
 def work_dtype(nb, n, N, n_alg, n2, nl):
@@ -51,13 +51,13 @@ def work_dtype(nb, n, N, n_alg, n2, nl):
                   gam=(nb, nf), rho=(2,), rho_p=(2, n), point=(2,), point_p=(2, n), Mi=(nf, nf), Qi=(nf,),
                   MT=(nf, N), Mred=(N, N), Qred=(N,), L=(N, N), acc=(N,), qm=(N,), vm=(N,), residual=(max(n_alg, 1),),
                   scratch=(8, n), eps_buf=(max(n2, 1),), probe_buf=(nl + 2,), vi=(nf,))
-    return np.dtype([(k, f8, v) for k, v in shapes.items()])
+    return np.dtype([(k, f8, v) for k, v in shapes.items()], align=True)
 
 
 def history_dtype(nb, n1, n2, P, nl, n_alg):
     f8 = np.float64
     return np.dtype([("eps_p", f8, (nb, n1, n2)), ("probe_eps_p", f8, (nb, P, nl + 2)), ("plastic_work", f8, (1,)),
-                     ("a_committed", f8, (max(n_alg, 1),))])
+                     ("a_committed", f8, (max(n_alg, 1),))], align=True)
 
 
 LEVELS = {"none": stiffening.NONE, "first-order": stiffening.FIRST_ORDER, "full": stiffening.FULL}

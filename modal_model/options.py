@@ -66,7 +66,7 @@ SPECS: dict[str, OptionSpec] = {
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
                                     kind=int, minimum=8),
     "quasi_static_iterations": OptionSpec(
-        2, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted step", kind=int, minimum=1),
+        1, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted step", kind=int, minimum=1),
 }
 
 

@@ -42,3 +42,19 @@ def test_bad_scene_exits_2_with_message(tmp_path, capsys):
     path.write_text((SCENES / "paper_single_elastic.toml").read_text().replace("density", "densty"))
     assert main(["run", str(path), "--quiet"]) == 2
     assert "beams[0].densty" in capsys.readouterr().err
+
+
+def test_both_models_run_from_the_same_scene_and_agree_early_on(tmp_path):
+    """The first 50 ms of the elasto-plastic double pendulum, before any large motion: the modal model
+    and the FE reference (independent codes) agree on angles and deflections to a few percent of peak
+    (the FE default resolution is converged to 0.3 % of peak in w_mid; 3 + 3 modes are not exact)."""
+    scene = short_scene(tmp_path, "paper_double_epp")
+    paths = {}
+    for model in ("modal", "fem"):
+        paths[model] = tmp_path / f"{model}.h5"
+        assert main(["run", str(scene), "--model", model, "--out", str(paths[model]), "--quiet"]) == 0
+    modal, fem = read_result(paths["modal"]), read_result(paths["fem"])
+    assert fem.model == "fem" and (tmp_path / "fem.mesh.xdmf").exists()
+    for q, tol in (("theta_1", 0.01), ("w_mid_1", 0.05), ("w_mid_2", 0.05), ("M_mid_1", 0.05)):
+        peak = np.abs(fem.series[q]).max()
+        assert np.abs(modal.series[q] - fem.series[q]).max() < tol * peak, q
