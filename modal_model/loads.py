@@ -13,6 +13,16 @@ def ramp(t, ramp_time):
 
 
 @njit(cache=True)
+def load_point(bm, tip, level, p, rho, rho_p):
+    """Frame position rho and d rho / d p of the loaded end; returns phi2' there (the section's rotation)."""
+    if tip:
+        foreshortened_point(level, bm.length, bm.phi1_tip, bm.phi2_tip, bm.H_tip, p, p, rho, rho_p)
+        return bm.dphi2_tip
+    foreshortened_point(level, 0.0, bm.phi1_root, bm.phi2_root, bm.H_root, p, p, rho, rho_p)
+    return bm.dphi2_root
+
+
+@njit(cache=True)
 def add_end_loads(bm, b, loads, level, t, theta, p, Q, rho, rho_p):
     c, s = np.cos(theta), np.sin(theta)
     n = p.shape[0]
@@ -20,13 +30,7 @@ def add_end_loads(bm, b, loads, level, t, theta, p, Q, rho, rho_p):
         ld = loads[i]
         if ld.beam != b:
             continue
-        tip = ld.at_tip == 1
-        phi1 = bm.phi1_tip if tip else bm.phi1_root
-        phi2 = bm.phi2_tip if tip else bm.phi2_root
-        dphi2 = bm.dphi2_tip if tip else bm.dphi2_root
-        H = bm.H_tip if tip else bm.H_root
-        x = bm.length if tip else 0.0
-        foreshortened_point(level, x, phi1, phi2, H, p, p, rho, rho_p)
+        dphi2 = load_point(bm, ld.at_tip == 1, level, p, rho, rho_p)
         lam = ramp(t, ld.ramp)
         Fx, Fy = lam * ld.force[0], lam * ld.force[1]
         F1 = c * Fx + s * Fy                 # A^T F
@@ -48,13 +52,7 @@ def potential(bm, b, loads, level, t, r0, theta, p, rho, rho_p):
         ld = loads[i]
         if ld.beam != b:
             continue
-        tip = ld.at_tip == 1
-        phi1 = bm.phi1_tip if tip else bm.phi1_root
-        phi2 = bm.phi2_tip if tip else bm.phi2_root
-        dphi2 = bm.dphi2_tip if tip else bm.dphi2_root
-        H = bm.H_tip if tip else bm.H_root
-        x = bm.length if tip else 0.0
-        foreshortened_point(level, x, phi1, phi2, H, p, p, rho, rho_p)
+        dphi2 = load_point(bm, ld.at_tip == 1, level, p, rho, rho_p)
         lam = ramp(t, ld.ramp)
         rx = r0[0] + c * rho[0] - s * rho[1]
         ry = r0[1] + s * rho[0] + c * rho[1]
