@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Slow studies and benchmarks: not part of the default test run (.ci/run). Prints figures, writes JSON.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+py=${PYTHON:-.venv/bin/python}
+"$py" -m pytest -m slow -q -s
+"$py" -m comparisons.cli bench --model modal --json results/bench_modal.json
+"$py" -m comparisons.cli bench --model fem --json results/bench_fem.json
