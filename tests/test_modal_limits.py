@@ -98,3 +98,14 @@ def test_first_order_energy_error_is_small_but_not_zero():
     print(f"first-order model: energy drift {drift:.3e} J = {drift / drop:.2e} of the potential drop")
     # the elastic energy is ~1e-3 J; an error of higher order in p stays well below it
     assert 1e-9 * drop < drift < 1e-4 * drop
+
+
+def test_radau_and_dopri5_agree():
+    """The stiff-capable integrator is selectable and integrates the same equations."""
+    system = System(beams=(Beam(**PAPER),), joints=(Pin(0),))
+    runs = [simulate(system, 0.3, 1e-3, ModalOptions(axial="rigid", integrator=name, rtol=1e-8, atol=1e-11))
+            for name in ("dopri5", "radau")]
+    w = [r.series["w_mid_1"] for r in runs]
+    # both error-controlled to 1e-8 relative: their difference is set by the tolerances, far below 1e-4 of peak
+    assert np.abs(w[0] - w[1]).max() < 1e-4 * np.abs(w[0]).max()
+    assert runs[1].stats["steps"] > 0 and runs[1].ok
