@@ -40,21 +40,27 @@ def cell_strains(bm, p, i, out):
 
 
 @njit(cache=True)
-def add_force(bm, p, eps_p_committed, Q, eps_buf):
+def add_force(bm, p, eps_p_committed, Q):
     """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map."""
     E, sy, H = bm.E, bm.sigma_y, bm.hardening
     w = bm.cell_dV * E
     n = p.shape[0]
+    B1, B2, y = bm.cell_dphi1, bm.cell_ddphi2, bm.cell_y
     for i in range(bm.n1):
-        cell_strains(bm, p, i, eps_buf)
+        axial = 0.0
+        curvature = 0.0
+        for k in range(n):
+            axial += B1[i, k] * p[k]
+            curvature += B2[i, k] * p[k]
         s0 = 0.0
         s1 = 0.0
         for j in range(bm.n2):
-            ep = return_map(eps_buf[j], eps_p_committed[i, j], E, sy, H)
+            ep = return_map(axial - y[j] * curvature, eps_p_committed[i, j], E, sy, H)
             s0 += ep
-            s1 += bm.cell_y[j] * ep
-        for k in range(n):
-            Q[3 + k] += w * (bm.cell_dphi1[i, k] * s0 - bm.cell_ddphi2[i, k] * s1)
+            s1 += y[j] * ep
+        if s0 != 0.0 or s1 != 0.0:
+            for k in range(n):
+                Q[3 + k] += w * (B1[i, k] * s0 - B2[i, k] * s1)
 
 
 @njit(cache=True)
