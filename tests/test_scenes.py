@@ -38,3 +38,9 @@ def test_beam_without_joint_is_refused():
     text = BASE.replace('[[joints]]\ntype = "pin"\nbeam = "link"\nat = [0.0, 0.0]\n', "")
     with pytest.raises(SceneError, match="has no joint"):
         parse_scene(text, "x.toml")
+
+
+def test_readme_documents_every_modal_option():
+    from modal_model.options import documentation
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    assert documentation() in readme
