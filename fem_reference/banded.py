@@ -12,6 +12,21 @@ from numba import njit
 
 
 @njit(cache=True)
+def scatter_element(band, bw, dofs, dof_free, Ke, scale, upper_only):
+    """band += scale * Ke over the element's free DOFs; with upper_only, Ke holds only b >= a."""
+    for a in range(dofs.shape[0]):
+        fa = dof_free[dofs[a]]
+        if fa < 0:
+            continue
+        for b in range(dofs.shape[0]):
+            fb = dof_free[dofs[b]]
+            if fb < 0:
+                continue
+            kab = Ke[b, a] if upper_only and b < a else Ke[a, b]
+            band[fa, fb - fa + bw] += scale * kab
+
+
+@njit(cache=True)
 def band_factor(band, bw):
     """In-place LU factors (unit lower L below the diagonal, U on and above)."""
     n = band.shape[0]

@@ -21,6 +21,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from .banded import scatter_element
 from .material import return_map
 
 
@@ -172,14 +173,6 @@ def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
                             tmp += kl[i, j] * BT[b, j]
                         acc += BT[a, i] * tmp
                     Kg[a, b] = acc + gN * zv[a] * zv[b] + gM * (rv[a] * zv[b] + zv[a] * rv[b])
-            for a in range(6):
-                fa = dof_free[d[a]]
-                if fa < 0:
-                    continue
-                for b in range(6):
-                    fb = dof_free[d[b]]
-                    if fb < 0:
-                        continue
-                    band[fa, fb - fa + bw] += scale * Kg[a, b]
+            scatter_element(band, bw, d, dof_free, Kg, scale, False)
     energies[0] = e_el
     energies[1] = w_pl

@@ -27,6 +27,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from .banded import scatter_element
+
 InertiaData = namedtuple("InertiaData", ["elem_dofs", "L0", "mu", "xi", "wq", "gravity",
                                          "rot_mass", "beta", "energies", "lumped", "node_mass",
                                          "node_weight"])
@@ -137,16 +139,7 @@ def inertia_force(idata, q, v, qdd, f, band, dof_free, bw, want_matrix, want_ene
         for a in range(6):
             f[d[a]] += fe[a]
         if want_matrix:
-            for a in range(6):
-                fa = dof_free[d[a]]
-                if fa < 0:
-                    continue
-                for b in range(6):
-                    fb = dof_free[d[b]]
-                    if fb < 0:
-                        continue
-                    mab = Me[a, b] if b >= a else Me[b, a]
-                    band[fa, fb - fa + bw] += mab
+            scatter_element(band, bw, d, dof_free, Me, 1.0, True)
     # optional lumped section rotary inertia rho I on the nodal rotations
     rm = idata.rot_mass
     for i in range(rm.size):
