@@ -1,18 +1,25 @@
 """Time integrators, kept apart from the equations they integrate.
 
-Both accept three callbacks: ``rhs(t, y, ctx, out)``, ``on_accept(t, y, ctx)``
+The equations are three functions: ``rhs(t, y, ctx, out)``, ``commit(t, y, ctx)``
 (called once per accepted step: this is where plastic history is committed) and
-``on_sample(t, y, ctx, row)`` (called at every output time with the dense-output
+``sample(t, y, ctx, row)`` (called at every output time with the dense-output
 state, before the step that contains it is committed).
 
 - ``dopri5_advance``: Dormand-Prince 5(4) with Hairer's stabilised step-size
   controller and 4th-order dense output, compiled whole with numba so the cost per
-  step is that of the right-hand side.
+  step is that of the right-hand side. It calls the three functions by name, as
+  module globals: numba caches a compiled function on disk only when its callees
+  are globals (a function passed as an argument is a run-time address), and the
+  cache is what turns a 10-30 s compile into a 0.5 s load.
 - ``RadauStepper``: scipy's implicit Radau IIA (order 5), for stiff settings such as
-  dynamic axial modes with large tolerances; one Python call per step.
+  dynamic axial modes with large tolerances; one Python call per step, so it takes
+  the three functions as arguments.
 """
 import numpy as np
 from numba import njit
+
+from .equations import rhs
+from .outputs import commit, sample
 
 OK, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE = 0, 1, 2, 3
 STATUS_TEXT = {
@@ -36,8 +43,8 @@ D1, D3, D4, D5 = -12715105075 / 11282082432, 87487479700 / 32700410799, -1069076
 D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
 
 
-@njit(cache=False)  # its callback-typed signature does not survive numba's cache reliably
-def dopri5_advance(rhs, on_accept, on_sample, ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+@njit(cache=True)
+def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
     """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
 
@@ -63,7 +70,7 @@ def dopri5_advance(rhs, on_accept, on_sample, ctx, t, y, h, t_stop, t_samples, i
     expo1 = 0.2 - 0.75 * beta
     facold = 1e-4
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
-        on_sample(t_samples[i_sample], y, ctx, rows[i_sample])
+        sample(t_samples[i_sample], y, ctx, rows[i_sample])
         i_sample += 1
     rhs(t, y, ctx, k1)
     stats[2] += 1
@@ -137,9 +144,9 @@ def dopri5_advance(rhs, on_accept, on_sample, ctx, t, y, h, t_stop, t_samples, i
                     s1 = 1.0 - s
                     for i in range(n):
                         ys[i] = r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i])))
-                    on_sample(t_samples[i_sample], ys, ctx, rows[i_sample])
+                    sample(t_samples[i_sample], ys, ctx, rows[i_sample])
                     i_sample += 1
-            on_accept(t_new, ynew, ctx)
+            commit(t_new, ynew, ctx)
             stats[0] += 1
             for i in range(n):
                 y[i] = ynew[i]

@@ -245,7 +245,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         t_stop = duration * c / chunks
         if stepper is None:
             status, t, h, i_sample = integrators.dopri5_advance(
-                rhs, commit, sample, ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+                ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                 opts.rtol, opts.atol, h_max, 10**8, stats)
         else:
             status, t, h, i_sample = stepper.advance(t_stop, y, t_samples, i_sample, rows, stats, 10**8)
