@@ -8,6 +8,7 @@ Layout:
     /metadata    attr "json": model-specific notes
     /t           output times (s)
     /series/NAME one dataset per column of MODEL.md section 4 (SI units)
+    /snapshots   beam shapes at the picture instants (comparisons/snapshots.py), if kept
 """
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+
+from . import snapshots as snapshot_layout
 
 FORMAT = "beamval-result"
 FORMAT_VERSION = 1
@@ -31,7 +34,7 @@ def suite_version() -> str:
 
 
 def write_result(path, *, model: str, scene, t, series: dict, options: dict, stats: dict, metadata: dict,
-                 status: str = "ok", t_fail=None) -> Path:
+                 status: str = "ok", t_fail=None, snapshots: dict | None = None) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + ".part")
@@ -52,6 +55,8 @@ def write_result(path, *, model: str, scene, t, series: dict, options: dict, sta
         ser = f.create_group("series")
         for k, v in series.items():
             ser.create_dataset(k, data=np.asarray(v, float))
+        if snapshots:
+            snapshot_layout.write(f.create_group("snapshots"), snapshots)
     tmp.replace(path)
     return path
 
@@ -69,6 +74,7 @@ class Result:
     metadata: dict
     scene_text: str
     attrs: dict
+    snapshots: dict | None = None
 
     def columns(self) -> list[str]:
         return list(self.series)
@@ -91,7 +97,7 @@ def read_result(path) -> Result:
             stats={k: (v.item() if hasattr(v, "item") else v) for k, v in f["stats"].attrs.items()},
             metadata=json.loads(f["metadata"].attrs["json"]),
             scene_text=f["scene.toml"][()].decode() if isinstance(f["scene.toml"][()], bytes) else f["scene.toml"][()],
-            attrs=attrs)
+            attrs=attrs, snapshots=snapshot_layout.read(f["snapshots"]) if "snapshots" in f else None)
 
 
 SECTION4_ORDER = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")

@@ -49,6 +49,7 @@ def fem_system(scene: Scene) -> fe.System:
                      initial_angular_velocities=[b.initial_angular_velocity for b in scene.beams])
 
 
-def run_fem(scene: Scene, progress=None, **overrides) -> fe.FEResult:
+def run_fem(scene: Scene, progress=None, snapshot_times=(), **overrides) -> fe.FEResult:
+    """The FE reference keeps a snapshot at every output sample; ``snapshot_times`` picks from them later."""
     return fe.simulate(fem_system(scene), scene.duration, scene.output_interval, fem_options(scene, **overrides),
                        progress=progress, probes=scene.probes)

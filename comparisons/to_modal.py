@@ -28,6 +28,7 @@ def modal_options(scene: Scene, **overrides) -> mm.ModalOptions:
     return mm.ModalOptions(**{**scene.modal, **overrides})
 
 
-def run_modal(scene: Scene, progress=None, **overrides) -> mm.ModalResult:
+def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm.ModalResult:
     return mm.simulate(modal_system(scene), scene.duration, scene.output_interval,
-                       modal_options(scene, **overrides), probes=scene.probes, progress=progress)
+                       modal_options(scene, **overrides), probes=scene.probes, progress=progress,
+                       snapshot_times=snapshot_times)

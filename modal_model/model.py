@@ -207,6 +207,7 @@ class ModalResult:
     status: str = "ok"
     t_fail: float | None = None
     metadata: dict = field(default_factory=dict)
+    snapshots: dict | None = None
 
     @property
     def ok(self) -> bool:
@@ -221,13 +222,53 @@ class SimulationFailed(RuntimeError):
         self.result = result
 
 
+SNAPSHOT_STATIONS = 41       # centre-line points per beam of an elastic beam's snapshot
+
+
+def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
+    """Centre line and plastic strain of every beam at the state of the last accepted step.
+
+    Stations are the beam ends and the plastic cell centres (41 points for an elastic
+    grid-free beam); the plastic strain at a station is the largest |eps_p| of its cell column.
+    """
+    w, h = work[0], hist[0]
+    level = data.level
+    positions, strains, stations = [], [], []
+    for b, bm in enumerate(system.beams):
+        rec = data.beams[b]
+        l = bm.length
+        n1 = int(rec["n1"])
+        x = np.concatenate([[0.0], (np.arange(n1) + 0.5) * l / n1, [l]]) if n1 else np.linspace(0, l, SNAPSHOT_STATIONS)
+        sh = shapes_of[b]
+        phi1, _, phi2, _, _ = sh(x)
+        p = w["p"][b]
+        u1 = x + phi1 @ p
+        if level >= stiffening.FIRST_ORDER:
+            u1 -= 0.5 * np.einsum("j,aij,i->a", p, sh.foreshortening(x, opts.quadrature_points), p)
+        u2 = phi2 @ p
+        c, s = np.cos(w["theta"][b]), np.sin(w["theta"][b])
+        positions.append(np.column_stack([w["r0"][b, 0] + c * u1 - s * u2, w["r0"][b, 1] + s * u1 + c * u2]))
+        eps = np.zeros(len(x))
+        if n1:
+            column = np.abs(h["eps_p"][b, :n1, :int(rec["n2"])]).max(axis=1)
+            eps[1:-1], eps[0], eps[-1] = column, column[0], column[-1]
+        strains.append(eps)
+        stations.append(x)
+    return positions, strains, stations
+
+
 def simulate(system: System, duration: float, output_interval: float, options: ModalOptions | None = None,
-             probes=(0.5,), progress=None, chunks: int = 100, raise_on_failure: bool = False) -> ModalResult:
-    """Run the modal model; a pure function of its inputs. ``progress(t, t_end)`` is called between chunks."""
+             probes=(0.5,), progress=None, chunks: int = 100, raise_on_failure: bool = False,
+             snapshot_times=()) -> ModalResult:
+    """Run the modal model; a pure function of its inputs. ``progress(t, t_end)`` is called between chunks.
+
+    ``snapshot_times``: instants at which the deformed centre lines and the plastic strain
+    along every beam are kept (``result.snapshots``) for pictures.
+    """
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))
     wall0 = time.perf_counter()
-    data, hist, work, lay, _ = build(system, opts, probes)
+    data, hist, work, lay, shapes_of = build(system, opts, probes)
     ctx = (data, hist, work)
     y = initial_state(system, lay)
     n_samples = int(np.floor(duration / output_interval + 1e-9)) + 1
@@ -241,8 +282,12 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     stepper = None
     if opts.integrator == "radau":
         stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, opts.atol, h_max)
-    for c in range(1, chunks + 1):
-        t_stop = duration * c / chunks
+    wanted = sorted({float(ts) for ts in snapshot_times if 0.0 <= ts <= duration})
+    stops = sorted(set(duration * np.arange(1, chunks + 1) / chunks) | set(wanted))
+    snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
+    for t_stop in stops:
+        if t_stop <= t:
+            continue
         if stepper is None:
             status, t, h, i_sample = integrators.dopri5_advance(
                 ctx, t, y, h, t_stop, t_samples, i_sample, rows,
@@ -253,6 +298,14 @@ def simulate(system: System, duration: float, output_interval: float, options: M
             progress(t, duration)
         if status != integrators.OK:
             break
+        due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
+        if due:
+            wanted = wanted[len(due):]          # Radau steps past a stop: the picture is at its accepted time t
+            positions, strains, stations = _snapshot(system, opts, data, hist, work, shapes_of)
+            snaps["t"].append(t)
+            snaps["position"].append(positions)
+            snaps["eps_p"].append(strains)
+            snaps["x_ref"] = stations
     wall = time.perf_counter() - wall0
     names = column_names(len(system.beams), probes)
     kept = rows[:i_sample]
@@ -268,6 +321,11 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes),
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
                   "E_grav datum": "global origin", "E_numerical": "none: explicit Runge-Kutta has no designed dissipation"})
+    if snaps["t"]:
+        result.snapshots = {"t": np.array(snaps["t"]), "x_ref": snaps["x_ref"],
+                            "position": [np.array([p[b] for p in snaps["position"]]) for b in range(len(system.beams))],
+                            "eps_p": [np.array([e[b] for e in snaps["eps_p"]]) for b in range(len(system.beams))],
+                            "eps_p_meaning": "largest |eps_p| of the plastic cell column at each station"}
     if not result.ok and raise_on_failure:
         raise SimulationFailed(result)
     return result
