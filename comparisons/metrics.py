@@ -9,7 +9,9 @@ Conventions shared by all functions:
 - time integrals and time means use the trapezoid rule over the samples given, so they are
   time-weighted whatever the spacing;
 - a metric that cannot be formed (too few samples, a zero normaliser, no oscillation) is nan,
-  never inf and never an exception, so a table of many quantities always completes;
+  never inf, so a table of many quantities always completes; exceptions (ValueError) are
+  kept for misuse: arrays of unequal shapes, times that do not increase, a non-uniform grid
+  given to a spectral or smoothed metric;
 - differences are model minus reference.
 """
 from __future__ import annotations
@@ -212,7 +214,8 @@ def oscillation_amplitude(t, x, detrend_degree: int = 1) -> float:
     i.e. sqrt(2) times the Hann-weighted RMS about the trend. For A sin(w t + phi) + trend this
     is A up to leakage of relative size ~ pi^2 / (w L ((w L)^2 - pi^2)) (tapering the window
     edges to zero is what makes a non-integer number of periods harmless). Needs several
-    periods in the window. nan if x is not finite or there are too few samples.
+    periods in the window. 0 if what is left is rounding (below 1e-12 max|x|); nan if x is not
+    finite or there are too few samples.
     """
     t, x = _as_series(t, x, "oscillation_amplitude")
     if len(t) < detrend_degree + 3 or not np.all(np.isfinite(x)) or t[-1] <= t[0]:
@@ -223,7 +226,9 @@ def oscillation_amplitude(t, x, detrend_degree: int = 1) -> float:
     sw = np.sqrt(w)
     coef, *_ = np.linalg.lstsq(basis * sw[:, None], x * sw, rcond=None)
     r = x - basis @ coef
-    return math.sqrt(2.0 * float(np.sum(w * r * r)) / float(np.sum(w)))
+    amplitude = math.sqrt(2.0 * float(np.sum(w * r * r)) / float(np.sum(w)))
+    # what a fit leaves of an exact polynomial is rounding, ~1e-16 of the values: no oscillation
+    return amplitude if amplitude > 1e-12 * float(np.max(np.abs(x))) else 0.0
 
 
 def amplitude_decay_ratio(t, x, fraction: float = 0.25, detrend_degree: int = 1) -> float:
@@ -267,17 +272,20 @@ def dominant_frequency(t, x, min_hz: float = 0.0) -> float:
     of the magnitude at a frequency >= min_hz (so neither DC nor a band edge can win), and
     refine it by a parabola through the log-magnitudes of that bin and its two neighbours.
 
-    Accuracy for a pure sine (bin width = 1 / (n dt), the unpadded resolution): error below
-    1e-3 bin with 4 or more periods in the record, ~1e-5 bin with 10 or more (measured at
-    1 kHz over 2 s, 1..200 Hz, all phases); with 2.7 periods it is 1% of a bin, with 2
-    periods 15%. The limit is the leakage of the negative-frequency image, not the method.
-    A decaying sine's magnitude spectrum is symmetric about its frequency, so the damped
-    frequency is found as accurately.
+    Accuracy for a pure sine plus offset and trend, worst case over phases (measured at 1 kHz
+    over 2 s; bin width = 1 / (n dt), the unpadded resolution): 1.2e-2 bin with 3 periods in
+    the record, 3e-3 with 4, 1.3e-3 with 5, 1e-4 with 10, 3e-5 from 20 periods on; with 2
+    periods 0.18 bin. Below ~10 periods the limit is the leakage of the negative-frequency
+    image, above it the log-parabola's own bias at this padding. A decaying sine's magnitude
+    spectrum is symmetric about its (damped) frequency, so that is what is found, to an
+    accuracy set by the periods within the decay time rather than within the record.
 
     The grid must be uniform (ValueError otherwise). nan if no local maximum is in band or x
     has no variation about its line (e.g. an identically zero plastic strain).
     Note: w_mid of a swinging pendulum carries the slow swing as well as the vibration;
-    pass min_hz above the swing's frequency to get the vibration's.
+    pass min_hz above the swing's frequency to get the vibration's, and a few bins above it:
+    a strong slow component's Hann sidelobes (-31 dB at 2.5 bins, falling as the cube of
+    the distance) are local maxima too and can outrank a weak vibration just above min_hz.
     """
     t, x = _as_series(t, x, "dominant_frequency")
     dt = _require_uniform(t, "dominant_frequency")
@@ -465,7 +473,8 @@ def compare_series(t_ref, ref: dict, t_model, model: dict, columns, *,
       freq_ref_hz, freq_model_hz = dominant_frequency at or above min_frequency_hz,
       freq_diff_hz = freq_model_hz - freq_ref_hz (frequency difference, model minus reference);
       min_frequency_hz defaults to 3 / (common span): a peak with fewer than three periods
-      in the record is the slow swing, not a vibration, and is poorly resolved anyway;
+      in the record is the slow swing, not a vibration, and is resolved to no better than
+      1e-2 of a spectral bin anyway;
     plastic strains (eps_p_*) also:
       peak_time_ref, peak_time_model = time of max |eps_p|, peak_time_shift = model - ref,
       growth_time_ref, growth_time_model = time of max |d eps_p / dt|, growth_time_shift.
