@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from modal_model.options import OptionError
 
@@ -51,6 +52,43 @@ def _bench(args) -> int:
     return 0
 
 
+def _compare(args) -> int:
+    from . import compare
+    from .parallel import Task, run_tasks
+
+    scene = load_scene(args.scene)
+    paths = {"modal": args.modal_result, "fem": args.fem_result}
+    missing = [m for m in MODELS if not paths[m]]
+    if missing:
+        tasks = [Task(str(scene.path), m, str(Path(args.out) / f"{scene.name}.{m}.h5")) for m in missing]
+        for t, o in zip(tasks, run_tasks(tasks, [scene.duration] * len(tasks), [1.0 if t.model == "modal" else 10.0
+                                                                                 for t in tasks],
+                                         jobs=min(args.jobs, len(tasks)), progress=not args.quiet)):
+            if o.status.startswith("error"):
+                print(f"{args.scene}: {t.model} run failed: {o.message}", file=sys.stderr)
+                return 1
+            paths[t.model] = t.out
+    cmp = compare.compare_results(scene, results.read_result(paths["modal"]), results.read_result(paths["fem"]))
+    print(f"{scene.title}: modal {paths['modal']} against FE {paths['fem']} ({cmp.grid})")
+    print(compare.format_table(cmp))
+    print(compare.format_failures(cmp))
+    for name, r in (("modal", cmp.modal), ("fem", cmp.fem)):
+        if r.status != "ok":
+            print(f"note: the {name} run stopped at t = {r.t_fail:.6g} s ({r.status}); compared up to there",
+                  file=sys.stderr)
+    return 0 if cmp.passed else 1
+
+
+def _report(args) -> int:
+    from . import report
+    from .bench import PAPER_SCENES, scenes_dir
+
+    paths = args.scenes or [str(scenes_dir() / f"{name}.toml") for name in PAPER_SCENES]
+    index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet)
+    print(f"written {index}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="beamval", description="Cross-validation of elasto-plastic beam models.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -70,6 +108,22 @@ def parser() -> argparse.ArgumentParser:
     b.add_argument("--duration", type=float, help="simulate this long instead of the scenes' duration")
     b.add_argument("--repeat", type=int, default=1, help="best of this many runs")
     b.set_defaults(func=_bench)
+    c = sub.add_parser("compare", help="run both models on a scene (or read their results) and compare them; "
+                                       "exits 1 when an acceptance threshold of the scene is exceeded")
+    c.add_argument("scene")
+    c.add_argument("--modal-result", help="use this modal result file instead of running the modal model")
+    c.add_argument("--fem-result", help="use this FE result file instead of running the FE reference")
+    c.add_argument("--out", default="results", help="folder for the result files of the runs (default results)")
+    c.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.set_defaults(func=_compare)
+    rp = sub.add_parser("report", help="run both models on scenes (default: the paper's four) and write the "
+                                       "HTML validation report")
+    rp.add_argument("scenes", nargs="*", help="scene TOML files (default: scenes/paper_*.toml)")
+    rp.add_argument("--out", default="reports", help="report folder (default reports)")
+    rp.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    rp.add_argument("--quiet", action="store_true", help="no progress bar")
+    rp.set_defaults(func=_report)
     return p
 
 

@@ -8,6 +8,7 @@ from tqdm import tqdm
 import json
 from dataclasses import asdict, is_dataclass
 
+from . import snapshots
 from .results import write_result
 from .scene import Scene
 from .to_fem import fem_options, run_fem
@@ -21,8 +22,10 @@ def default_output(scene: Scene, model: str) -> Path:
     return Path("results") / f"{scene.name}.{model}.h5"
 
 
-def run_scene(scene: Scene, model: str, out=None, progress: bool = True, **overrides):
-    """Run one model on a scene and write its result file; returns (path, result)."""
+def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_progress=None, **overrides):
+    """Run one model on a scene and write its result file; returns (path, result).
+
+    ``on_progress(t, t_end)``, if given, is called as the run advances (besides the progress bar)."""
     if model not in MODELS:
         raise ValueError(f"unknown model {model!r}; available: {', '.join(MODELS)}")
     bar = tqdm(total=scene.duration, desc=f"{scene.name} [{model}]", unit="sim s", disable=not progress,
@@ -31,9 +34,11 @@ def run_scene(scene: Scene, model: str, out=None, progress: bool = True, **overr
     def report(t, t_end):
         bar.n = min(t, t_end)
         bar.refresh()
+        if on_progress is not None:
+            on_progress(t, t_end)
 
     try:
-        result = RUNNERS[model](scene, progress=report, **overrides)
+        result = RUNNERS[model](scene, progress=report, snapshot_times=scene.picture_times, **overrides)
     finally:
         bar.close()
     if model == "modal":
@@ -41,11 +46,17 @@ def run_scene(scene: Scene, model: str, out=None, progress: bool = True, **overr
     else:
         opts = fem_options(scene, **overrides)
         options = {k: v for k, v in asdict(opts).items()} if is_dataclass(opts) else dict(opts)
+    series = dict(result.series)
+    if model == "fem" and "W_ext" in getattr(result, "extra", {}):
+        series["W_ext"] = result.extra["W_ext"]      # work of end loads and clamps: closes the energy balance
+    shapes = (snapshots.from_modal(result) if model == "modal"
+              else snapshots.from_fem(result, scene, scene.picture_times))
     stats = {k: (v if isinstance(v, (int, float, str, bool)) else json.dumps(v, default=str))
              for k, v in result.stats.items()}
     path = write_result(out or default_output(scene, model), model=model, scene=scene, t=result.t,
-                        series=result.series, options=options, stats=stats,
-                        metadata=result.metadata, status=result.status, t_fail=result.t_fail)
+                        series=series, options=options, stats=stats,
+                        metadata=result.metadata, status=result.status, t_fail=result.t_fail,
+                        snapshots=shapes)
     if model == "fem" and getattr(result, "snapshots", None):
         from fem_reference import write_xdmf
         write_xdmf(result, path.parent, path.stem + ".mesh")     # its own .h5 beside the result file

@@ -68,6 +68,7 @@ class Scene:
     modal: dict
     fem: dict
     acceptance: dict
+    picture_times: tuple = ()
 
     @property
     def name(self) -> str:
@@ -77,7 +78,7 @@ class Scene:
         return [b.name for b in self.beams].index(name)
 
 
-TOP_KEYS = {"scene", "beams", "joints", "loads", "output", "modal", "fem", "acceptance"}
+TOP_KEYS = {"scene", "beams", "joints", "loads", "output", "modal", "fem", "acceptance", "report"}
 SCENE_KEYS = {"title": "", "duration": None, "output_interval": None, "gravity": [0.0, -9.81]}
 BEAM_KEYS = {"name": None, "length": None, "width": None, "height": None, "youngs_modulus": None, "density": None,
              "material": "elastic", "yield_stress": None, "hardening_modulus": 0.0, "initial_angle": 0.0,
@@ -131,6 +132,34 @@ class _Reader:
         if key not in table:
             self.fail(f"{prefix}.{key}" if prefix else key, "is required")
         return table[key]
+
+
+COMPARED = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
+
+
+def _acceptance(r: _Reader, table, n_beams: int) -> dict:
+    """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the modal model against
+    the reference, e.g. ``"w_mid_1.max_rel" = 0.1``; ``"energy.modal_rel_residual"`` bounds a
+    model's own energy-balance residual."""
+    from .compare import ENERGY_METRICS
+    from .metrics import METRIC_KEYS as THRESHOLD_METRICS
+
+    r.table(table, "acceptance", set(table))
+    quantities = [f"{q}_{i}" for i in range(1, n_beams + 1) for q in COMPARED]
+    out = {}
+    for key, limit in table.items():
+        where = f"acceptance.{key}"
+        quantity, _, metric = key.partition(".")
+        if quantity == "energy":
+            if metric not in ENERGY_METRICS:
+                r.fail(where, f"unknown energy metric {metric!r}; choose one of {', '.join(ENERGY_METRICS)}")
+        elif quantity not in quantities:
+            r.fail(where, f"unknown quantity {quantity!r}; write \"<quantity>.<metric>\" with a quantity among "
+                          f"{', '.join(quantities)} or energy")
+        elif metric not in THRESHOLD_METRICS:
+            r.fail(where, f"unknown metric {metric!r}; choose one of {', '.join(THRESHOLD_METRICS)}")
+        out[key] = r.number(limit, where, non_negative=True)
+    return out
 
 
 def load_scene(path) -> Scene:
@@ -261,7 +290,15 @@ def parse_scene(text: str, path="<scene>") -> Scene:
         except OptionError as e:
             r.fail(f"modal.{k}", e.message)
     fem = r.table(raw.get("fem", {}), "fem", set(raw.get("fem", {})))
-    acceptance = r.table(raw.get("acceptance", {}), "acceptance", set(raw.get("acceptance", {})))
-    return Scene(path=str(path), text=text, title=title, duration=duration, output_interval=interval,
+    acceptance = _acceptance(r, raw.get("acceptance", {}), len(beams))
+    report = r.table(raw.get("report", {}), "report", {"pictures_at"})
+    pictures = report.get("pictures_at", [duration / 4, duration / 2, duration])
+    if not isinstance(pictures, list) or not pictures:
+        r.fail("report.pictures_at", "must be a list of instants (s) at which to draw the beams")
+    pictures = tuple(r.number(x, f"report.pictures_at[{i}]", non_negative=True) for i, x in enumerate(pictures))
+    for i, x in enumerate(pictures):
+        if x > duration:
+            r.fail(f"report.pictures_at[{i}]", f"{x} lies after the end of the run (scene.duration = {duration})")
+    return Scene(picture_times=pictures, path=str(path), text=text, title=title, duration=duration, output_interval=interval,
                  gravity=gravity, beams=tuple(beams), joints=tuple(joints), loads=tuple(loads), probes=probes,
                  modal=checked, fem=dict(fem), acceptance=dict(acceptance))

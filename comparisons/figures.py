@@ -1,0 +1,100 @@
+"""The report's plots: modal model and FE reference on the same axes, and their discrepancy.
+
+Each function returns PNG bytes, so a page can embed the figure and needs no other file.
+"""
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+FE_STYLE = dict(color="black", lw=1.2, label="FE reference")
+MODAL_STYLE = dict(color="tab:red", lw=1.0, ls="--", label="modal model")
+LABELS = {
+    "theta": ("chord angle", "rad"), "omega": ("angular velocity", "rad/s"),
+    "alpha": ("angular acceleration", "rad/s²"), "w_mid": ("midspan deflection", "m"),
+    "M_mid": ("midspan moment", "N m"), "eps_p_bot": ("plastic strain, bottom fibre (y = -h/2)", "-"),
+    "eps_p_top": ("plastic strain, top fibre (y = +h/2)", "-"),
+}
+BEAM_NAMES = {1: "inner beam", 2: "outer beam"}
+
+
+def label(column: str, n_beams: int) -> tuple[str, str]:
+    """('midspan moment, inner beam', 'N m') for 'M_mid_1'."""
+    quantity, _, index = column.rpartition("_")
+    name, unit = LABELS.get(quantity, (quantity, ""))
+    if n_beams > 1:
+        i = int(index)
+        name += ", " + (BEAM_NAMES.get(i, f"beam {i}") if n_beams == 2 else f"beam {i}")
+    return name, unit
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=96)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=()) -> bytes:
+    """Both models' series; ``marks`` are instants to draw as thin vertical lines (e.g. the paper's)."""
+    fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
+    if x_fe is not None:
+        ax.plot(t_fe, x_fe, **FE_STYLE)
+    if x_modal is not None:
+        ax.plot(t_modal, x_modal, **MODAL_STYLE)
+    for m in marks:
+        ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
+    ax.set(xlabel="t (s)", ylabel=unit, title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return _png(fig)
+
+
+def discrepancy(t, difference, title: str, unit: str, peak: float) -> bytes:
+    """modal - FE on the common grid, with a right axis in percent of the reference's peak."""
+    fig, ax = plt.subplots(figsize=(7.0, 2.2), layout="constrained")
+    ax.plot(t, difference, color="tab:purple", lw=0.9)
+    ax.axhline(0.0, color="grey", lw=0.5)
+    ax.set(xlabel="t (s)", ylabel=f"modal - FE ({unit})", title=f"discrepancy: {title}")
+    ax.grid(alpha=0.3)
+    if peak > 0:
+        right = ax.secondary_yaxis("right", functions=(lambda v: 100 * v / peak, lambda p: p * peak / 100))
+        right.set_ylabel("% of FE peak")
+    return _png(fig)
+
+
+def energy_balance(curves: dict) -> bytes:
+    """Each model's E_total(t) - E_total(0), the balance residual, on one axis."""
+    fig, ax = plt.subplots(figsize=(7.0, 2.4), layout="constrained")
+    styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
+    for name, (t, r) in curves.items():
+        st = dict(styles.get(name, {}))
+        st["label"] = name
+        ax.plot(t, r, **st)
+    ax.axhline(0.0, color="grey", lw=0.5)
+    ax.set(xlabel="t (s)", ylabel="J", title="energy balance residual E_total(t) - E_total(0)")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return _png(fig)
+
+
+def energies(t, series: dict, title: str) -> bytes:
+    """The energy terms of one model, to see where the energy goes."""
+    fig, ax = plt.subplots(figsize=(7.0, 2.6), layout="constrained")
+    for k in ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_total"):
+        if k in series:
+            ax.plot(t, series[k], lw=1.0, label=k)
+    ax.set(xlabel="t (s)", ylabel="J", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=8, ncol=5)
+    return _png(fig)
+
+
+def finite(x) -> np.ndarray:
+    x = np.asarray(x, float)
+    return x[np.isfinite(x)]

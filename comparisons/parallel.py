@@ -1,0 +1,108 @@
+"""Several model runs at once, one process each, with one progress bar for all of them.
+
+A run is a pure function of its scene and model, so runs are independent tasks; the
+longest are started first so the last one to finish is short. Worker processes are
+single-threaded (BLAS and numba) because the machine's cores are what runs in parallel.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+# relative cost per simulated second at the scenes' own options, measured: the order tasks start in
+_COST = {"fem": 10.0, "modal": 1.0}
+
+
+@dataclass(frozen=True)
+class Task:
+    scene_path: str
+    model: str
+    out: str
+
+
+@dataclass
+class Outcome:
+    task: Task
+    status: str                 # "ok", the model's failure text, or "error: ..." for an exception
+    t_end: float
+    wall_time: float
+    message: str = ""
+
+
+def _single_threaded_env() -> None:
+    for k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+        os.environ.setdefault(k, "1")
+
+
+def _run(task: Task, queue) -> Outcome:
+    _single_threaded_env()
+    from .runs import run_scene
+    from .scene import load_scene
+
+    t0 = time.perf_counter()
+    try:
+        scene = load_scene(task.scene_path)
+        def report(t, t_end):
+            if queue is not None:
+                queue.put((task, t))
+
+        _, res = run_scene(scene, task.model, out=task.out, progress=False, on_progress=report)
+        t_end = float(res.t[-1]) if len(res.t) else 0.0
+        return Outcome(task, res.status, t_end, time.perf_counter() - t0,
+                       "" if res.status == "ok" else f"stopped at t = {res.t_fail:.6g} s: {res.status}")
+    except Exception as e:                                   # reported in the report, never hidden
+        return Outcome(task, f"error: {type(e).__name__}", 0.0, time.perf_counter() - t0,
+                       "".join(traceback.format_exception_only(type(e), e)).strip())
+
+
+def cost(task: Task, duration: float, n_beams: int, plastic: bool) -> float:
+    return _COST[task.model] * duration * n_beams * (3.0 if plastic else 1.0)
+
+
+def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
+              progress: bool = True) -> list[Outcome]:
+    """Run every task; returns outcomes in the order of ``tasks``. Each writes its own result file."""
+    for t in tasks:
+        Path(t.out).parent.mkdir(parents=True, exist_ok=True)
+    order = sorted(range(len(tasks)), key=lambda i: -costs[i])
+    bar = tqdm(total=sum(durations), desc=f"{len(tasks)} runs on {jobs} processes", unit="sim s",
+               disable=not progress, bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} sim s "
+                                                "[{elapsed}<{remaining}]")
+    outcomes: list[Outcome | None] = [None] * len(tasks)
+    _single_threaded_env()
+    if jobs <= 1:
+        for i in order:
+            outcomes[i] = _run(tasks[i], None)
+            bar.update(durations[i])
+        bar.close()
+        return outcomes
+    ctx = mp.get_context("spawn")          # a fresh interpreter: no inherited numba or BLAS threads
+    with ctx.Manager() as manager:
+        queue = manager.Queue()
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futures = {pool.submit(_run, tasks[i], queue): i for i in order}
+            reached = {}                           # task -> simulated time it has reached
+            limit = dict(zip(tasks, durations))
+            pending = set(futures)
+            while pending:
+                while not queue.empty():
+                    task, t = queue.get_nowait()
+                    reached[task] = min(t, limit[task])
+                for f in [f for f in pending if f.done()]:
+                    pending.discard(f)
+                    i = futures[f]
+                    outcomes[i] = f.result()
+                    reached[tasks[i]] = limit[tasks[i]]
+                    bar.set_postfix_str(f"done: {Path(tasks[i].out).name}", refresh=False)
+                bar.n = sum(reached.values())
+                bar.refresh()
+                time.sleep(0.25)
+    bar.close()
+    return outcomes

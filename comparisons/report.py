@@ -1,0 +1,344 @@
+"""``beamval report``: both models on each scene, compared, written as self-contained HTML.
+
+reports/
+    index.html                the paper's claims checked on both models, one line per scene
+    <scene>.html              figures, metric table, acceptance, runs, pictures, scene file
+    data/<scene>.<model>.h5   the result files the pages were made from
+    data/<scene>.fem.mesh.xdmf (+ .h5)   the FE reference's deformed beams, for ParaView
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import compare, figures, html, metrics
+from .parallel import Task, cost, run_tasks
+from .results import read_result
+from .scene import Scene, load_scene
+
+MODELS = ("fem", "modal")
+MODEL_TITLES = {"fem": "FE reference", "modal": "modal model"}
+
+
+@dataclass
+class ScenePage:
+    scene: Scene
+    file: str
+    comparison: compare.Comparison | None
+    outcomes: dict
+    problem: str = ""
+
+
+def result_path(data: Path, scene: Scene, model: str) -> Path:
+    return data / f"{scene.name}.{model}.h5"
+
+
+def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True) -> Path:
+    """Run, compare and write; returns the index page. Scenes are all validated before any run."""
+    t0 = time.perf_counter()
+    scenes = [load_scene(p) for p in scene_paths]
+    out, data = Path(out_dir), Path(out_dir) / "data"
+    tasks, durations, costs = [], [], []
+    for s in scenes:
+        plastic = any(b.material == "elastic-plastic" for b in s.beams)
+        for m in MODELS:
+            task = Task(str(s.path), m, str(result_path(data, s, m)))
+            tasks += [task]
+            durations.append(s.duration)
+            costs.append(cost(task, s.duration, len(s.beams), plastic))
+    outcomes = run_tasks(tasks, durations, costs, jobs=jobs, progress=progress)
+    by_scene = {}
+    for o in outcomes:
+        by_scene.setdefault(o.task.scene_path, {})[o.task.model] = o
+    pages = []
+    for s in scenes:
+        pages.append(_scene_page(s, out, data, by_scene[str(s.path)]))
+    claims = paper_claims([p for p in pages if p.comparison is not None])
+    index = out / "index.html"
+    index.write_text(_index(pages, claims, time.perf_counter() - t0))
+    return index
+
+
+def _scene_page(scene: Scene, out: Path, data: Path, outcomes: dict) -> ScenePage:
+    file = f"{scene.name}.html"
+    problem = "; ".join(f"{MODEL_TITLES[m]}: {o.message}" for m, o in outcomes.items() if o.status.startswith("error"))
+    cmp = None
+    if not problem:
+        modal, fem = (read_result(result_path(data, scene, m)) for m in ("modal", "fem"))
+        cmp = compare.compare_results(scene, modal, fem)
+    page = ScenePage(scene, file, cmp, outcomes, problem)
+    (out / file).write_text(_scene_html(page, data))
+    return page
+
+
+# ---------------------------------------------------------------- scene page
+
+def _scene_html(page: ScenePage, data: Path) -> str:
+    s = page.scene
+    parts = [f"<h1>{html.esc(s.title)}</h1>", f'<p><a href="index.html">all scenes</a> · scene file '
+             f"<code>{html.esc(s.path)}</code></p>"]
+    if page.comparison is None:
+        parts.append(f'<p class="fail">No comparison: {html.esc(page.problem)}</p>')
+        parts.append(f"<h2>Scene file</h2><pre>{html.esc(s.text)}</pre>")
+        return html.page(s.title, "\n".join(parts))
+    c = page.comparison
+    parts.append(_status(c))
+    parts.append("<h2>Findings</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>' for f in findings(c)))
+    parts.append("<h2>Acceptance</h2>" + _acceptance_html(c))
+    parts.append("<h2>Metrics (modal model against the FE reference)</h2>" + _metrics_html(c))
+    parts.append("<h2>Time series</h2>" + _series_figures(c))
+    parts.append("<h2>Energy balance</h2>" + _energy_html(c))
+    parts.append("<h2>The beams</h2>" + _pictures_html(c, data))
+    parts.append("<h2>Runs</h2>" + _runs_html(c, page.outcomes))
+    parts.append(f"<h2>Scene file</h2><pre>{html.esc(s.text)}</pre>")
+    return html.page(s.title, "\n".join(parts))
+
+
+def _status(c: compare.Comparison) -> str:
+    out = []
+    for name, r in (("modal", c.modal), ("fem", c.fem)):
+        if r.status == "ok":
+            out.append(f'<span class="pass">{MODEL_TITLES[name]}: ran to t = {r.t[-1]:.4g} s</span>')
+        else:
+            out.append(f'<span class="fail">{MODEL_TITLES[name]}: stopped at t = {r.t_fail:.6g} s '
+                       f"({html.esc(r.status)}); what it computed is compared</span>")
+    return "<p>" + " · ".join(out) + f"</p><p>Common grid: {html.esc(c.grid)}.</p>"
+
+
+def _pct(x) -> str:
+    return "nan" if x is None or not np.isfinite(x) else f"{100 * x:.2g}%"
+
+
+def findings(c: compare.Comparison) -> list[str]:
+    """Plain sentences: how far the modal model is from the reference, and where it is not close."""
+    n = len(c.scene.beams)
+    out = []
+    for r in c.rows:
+        name, _ = figures.label(r["quantity"], n)
+        if r.get("max_rel") is None or not np.isfinite(r["max_rel"]):
+            if r.get("peak_ref") == 0:
+                out.append(f"{name}: the reference stays at zero; the modal model's peak is {r['max_abs']:.3g}.")
+            continue
+        verdict = ("agree closely" if r["max_rel"] <= 0.02 else "agree" if r["max_rel"] <= 0.1
+                   else "disagree noticeably" if r["max_rel"] <= 0.3 else "disagree")
+        text = (f"{name}: the models {verdict}: largest difference {_pct(r['max_rel'])} of the reference's peak, "
+                f"RMS {_pct(r['rms_rel'])}.")
+        if r.get("freq_ref_hz") and r.get("freq_model_hz"):
+            text += f" Dominant frequency {r['freq_ref_hz']:.4g} Hz (FE) vs {r['freq_model_hz']:.4g} Hz (modal)."
+        if r.get("peak_time_shift") is not None:
+            text += (f" Peak plastic strain at {r['peak_time_ref']:.3f} s (FE) vs {r['peak_time_model']:.3f} s "
+                     f"(modal).")
+        out.append(text)
+    for name, e in c.energy.items():
+        out.append(f"Energy balance of the {MODEL_TITLES[name]}: residual {e.residual:.2g} J, "
+                   f"{e.relative:.2g} of the energy exchanged.")
+    if c.fast_changes:
+        out.append("The outer beam's angular acceleration changes fastest at "
+                   + "; ".join(f"{', '.join(f'{t:.3f}' for t in ts)} s ({MODEL_TITLES[m]})"
+                               for m, ts in c.fast_changes.items())
+                   + f"; the paper names {', '.join(map(str, compare.PAPER_FAST_CHANGE_TIMES))} s.")
+    return out
+
+
+def _acceptance_html(c: compare.Comparison) -> str:
+    if not c.scene.acceptance:
+        return "<p>The scene declares no acceptance thresholds.</p>"
+    failed = {(f["quantity"], f["metric"]): f for f in c.failures}
+    rows, classes = [], []
+    lookup = {r["quantity"]: r for r in c.rows + compare.energy_rows(c.energy)}
+    for key, limit in c.scene.acceptance.items():
+        q, _, m = key.partition(".")
+        value = lookup.get(q, {}).get(m)
+        bad = (q, m) in failed
+        rows.append([key, value, limit, "exceeded" if bad else "met"])
+        classes.append("fail" if bad else "pass")
+    return html.table(["threshold", "value", "limit (upper bound on |value|)", "verdict"], rows, classes)
+
+
+METRIC_HEADERS = [("max_abs", "max |err|"), ("max_rel", "max |err| / peak"), ("rms_abs", "RMS err"),
+                  ("rms_rel", "RMS / peak"), ("mean_ref", "mean FE"), ("mean_model", "mean modal"),
+                  ("mean_error", "mean err"), ("decay_ref", "decay FE"), ("decay_model", "decay modal"),
+                  ("freq_ref_hz", "f FE (Hz)"), ("freq_model_hz", "f modal (Hz)"), ("freq_diff_hz", "Δf (Hz)"),
+                  ("peak_time_ref", "peak t FE"), ("peak_time_model", "peak t modal"),
+                  ("peak_time_shift", "peak shift (s)")]
+
+
+def _metrics_html(c: compare.Comparison) -> str:
+    rows = [[r["quantity"]] + [r.get(k) for k, _ in METRIC_HEADERS] for r in c.rows]
+    note = ("<p>err = modal − FE on the common grid; peak = the FE series' largest |value|; means are time "
+            "means; decay = amplitude in the last quarter of the run over that in the first; f = dominant "
+            "frequency.</p>")
+    return html.table(["quantity"] + [h for _, h in METRIC_HEADERS], rows) + note
+
+
+def _series_figures(c: compare.Comparison) -> str:
+    n = len(c.scene.beams)
+    out = []
+    for col in c.columns:
+        title, unit = figures.label(col, n)
+        out.append(html.image(figures.overlay(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col],
+                                              title, unit), f"{col}: modal and FE"))
+        t, x_ref, x_mod, _ = metrics.on_common_grid(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col])
+        peak = float(np.max(np.abs(x_ref))) if len(x_ref) else 0.0
+        out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak), f"{col}: discrepancy"))
+    if n > 1:
+        title, unit = figures.label(f"alpha_{n}", n)
+        out.append(html.image(figures.overlay(
+            c.fem.t, compare.outer_angular_acceleration(c.fem), c.modal.t, compare.outer_angular_acceleration(c.modal),
+            title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES),
+            f"alpha_{n}: modal and FE", "vertical lines: t = 0.6 s and 0.91 s, named by the paper"))
+    return "".join(out)
+
+
+def _energy_html(c: compare.Comparison) -> str:
+    curves = {MODEL_TITLES[m]: (r.t, r.series["E_total"] - r.series["E_total"][0])
+              for m, r in (("fem", c.fem), ("modal", c.modal))}
+    out = [html.image(figures.energy_balance(curves), "energy balance residuals")]
+    for m, r in (("fem", c.fem), ("modal", c.modal)):
+        out.append(html.image(figures.energies(r.t, r.series, f"energies, {MODEL_TITLES[m]}"), f"energies {m}"))
+    return "".join(out)
+
+
+def _pictures_html(c: compare.Comparison, data: Path) -> str:
+    xdmf = data / f"{c.scene.name}.fem.mesh.xdmf"
+    link = (f'<p>The FE reference\'s deformed beams over the whole run, for ParaView: '
+            f'<a href="data/{xdmf.name}">data/{html.esc(xdmf.name)}</a> (with its .h5).</p>' if xdmf.exists() else "")
+    try:
+        from . import beam_pictures
+    except ImportError as e:
+        return f'<p class="warn">Pictures unavailable: {html.esc(e)} (install the report extra: pyvista).</p>' + link
+    try:
+        figs = beam_pictures.pictures_of(c)
+    except Exception as e:                       # a rendering problem must not lose the report
+        return f'<p class="warn">Pictures could not be rendered: {html.esc(type(e).__name__)}: {html.esc(e)}</p>' + link
+    return '<div class="pictures">' + "".join(html.image(png, alt, alt, width=540) for png, alt in figs) + "</div>" + link
+
+
+def _runs_html(c: compare.Comparison, outcomes: dict) -> str:
+    rows = []
+    for m, r in (("fem", c.fem), ("modal", c.modal)):
+        st = r.stats
+        counts = (f"{st.get('steps')} steps, {st.get('newton_iterations')} Newton iterations"
+                  if m == "fem" else f"{st.get('steps')} steps, {st.get('rejected_steps')} rejected, "
+                                     f"{st.get('rhs_evaluations')} right-hand sides")
+        rows.append([MODEL_TITLES[m], r.status, st.get("wall_time"), st.get("wall_per_simulated_second"), counts,
+                     r.attrs.get("version", "?")])
+    out = [html.table(["model", "status", "wall time (s)", "wall s per simulated s", "counts", "version"], rows,
+                      text_columns=2)]
+    for m, r in (("fem", c.fem), ("modal", c.modal)):
+        opts = [[k, str(v)] for k, v in r.options.items()]
+        out.append(f"<h3>{MODEL_TITLES[m]}: options and resolution</h3>"
+                   + html.table(["option", "value"], opts, text_columns=2))
+    return "".join(out)
+
+
+# ---------------------------------------------------------------- the paper's claims
+
+PAIRS = (("paper_single_elastic", "paper_single_epp"), ("paper_double_elastic", "paper_double_epp"))
+
+
+def paper_claims(pages: list[ScenePage]) -> list[dict]:
+    """Each claim of MODEL.md section 1, evaluated on each model; rows of the index's claims table."""
+    found = {p.scene.name: p.comparison for p in pages}
+    claims = []
+    for elastic, plastic in PAIRS:
+        if elastic not in found or plastic not in found:
+            continue
+        ce, cp = found[elastic], found[plastic]
+        for q in ("w_mid_1", "M_mid_1"):
+            per = {}
+            for m in ("modal", "fem"):
+                a = abs(_mean(getattr(ce, m), q))
+                b = abs(_mean(getattr(cp, m), q))
+                per[m] = (b > a, f"|mean| {a:.3g} → {b:.3g}")
+            claims.append({"claim": f"{plastic}: |mean({q})| grows with plasticity", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            de = metrics.amplitude_decay_ratio(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"])
+            dp = metrics.amplitude_decay_ratio(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"])
+            per[m] = (dp < de, f"decay ratio {de:.3g} → {dp:.3g}")
+        claims.append({"claim": f"{plastic}: the w_mid_1 vibration amplitude decays with plasticity", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            fe = metrics.dominant_frequency(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"])
+            fp = metrics.dominant_frequency(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"])
+            change = (fp - fe) / fe
+            per[m] = (abs(change) < 0.05, f"{fe:.4g} Hz → {fp:.4g} Hz ({100 * change:+.2g}%)")
+        claims.append({"claim": f"{plastic}: plasticity barely changes the w_mid_1 frequency (< 5%)", **per})
+    if "paper_double_epp" in found:
+        c = found["paper_double_epp"]
+        for fibre in ("bot", "top"):
+            per = {}
+            for m in ("modal", "fem"):
+                r = getattr(c, m)
+                inner = float(np.max(np.abs(r.series[f"eps_p_{fibre}_1"])))
+                outer = float(np.max(np.abs(r.series[f"eps_p_{fibre}_2"])))
+                per[m] = (inner > outer, f"inner {inner:.3g}, outer {outer:.3g}")
+            claims.append({"claim": f"paper_double_epp: inner midspan plastic strain ({fibre} fibre) exceeds "
+                                    f"the outer beam's", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            ts = sorted(c.fast_changes.get(m, []))
+            near = all(min(abs(t - p) for t in ts) < 0.05 for p in compare.PAPER_FAST_CHANGE_TIMES) if ts else False
+            per[m] = (near, "fastest at " + ", ".join(f"{t:.3f}" for t in ts) + " s")
+        claims.append({"claim": "paper_double_epp: the outer beam's angular acceleration changes fastest near "
+                                "0.6 s and 0.91 s (within 0.05 s)", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            r = getattr(c, m)
+            ts = [metrics.fastest_growth_time(r.t, r.series[f"eps_p_{f}_{i}"]) for i in (1, 2) for f in ("bot", "top")
+                  if np.max(np.abs(r.series[f"eps_p_{f}_{i}"])) > 0]
+            near = [t for t in ts if min(abs(t - p) for p in compare.PAPER_FAST_CHANGE_TIMES) < 0.05]
+            per[m] = (bool(ts) and len(near) == len(ts),
+                      "plastic strain grows fastest at " + ", ".join(f"{t:.3f}" for t in ts) + " s")
+        claims.append({"claim": "paper_double_epp: the midspan plastic strains grow fastest near those instants",
+                       **per})
+    return claims
+
+
+def _mean(result, q) -> float:
+    t, x = result.t, result.series[q]
+    return float(np.trapezoid(x, t) / (t[-1] - t[0]))
+
+
+# ---------------------------------------------------------------- index
+
+def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
+    parts = ["<h1>Validation report: modal model against the FE reference</h1>",
+             f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
+             "the metric table, the runs and the scene file.</p>", "<h2>Scenes</h2>"]
+    rows, classes = [], []
+    for p in pages:
+        c = p.comparison
+        if c is None:
+            rows.append([p.scene.title, "failed", None, None, None, p.problem])
+            classes.append("fail")
+            continue
+        worst = max((r for r in c.rows if r.get("max_rel") is not None and np.isfinite(r["max_rel"])),
+                    key=lambda r: r["max_rel"], default=None)
+        verdict = ("no thresholds" if not p.scene.acceptance
+                   else "thresholds met" if c.passed else f"{len(c.failures)} thresholds exceeded")
+        rows.append([f'{p.scene.title}', verdict, worst["quantity"] if worst else None,
+                     worst["max_rel"] if worst else None, c.energy["modal"].relative, p.file])
+        classes.append("" if not p.scene.acceptance else "pass" if c.passed else "fail")
+    table = html.table(["scene", "acceptance", "worst quantity", "its max |err| / peak",
+                        "modal energy residual (rel.)", "page"], rows, classes, text_columns=3)
+    for p in pages:       # the page column as links
+        table = table.replace(f"<td>{p.file}</td>", f'<td><a href="{p.file}">{p.file}</a></td>')
+    parts.append(table)
+    if claims:
+        parts.append("<h2>The paper's claims, checked on both models</h2>")
+        rows, classes = [], []
+        for cl in claims:
+            m_ok, m_txt = cl["modal"]
+            f_ok, f_txt = cl["fem"]
+            rows.append([cl["claim"], ("holds" if f_ok else "does not hold") + f": {f_txt}",
+                         ("holds" if m_ok else "does not hold") + f": {m_txt}"])
+            classes.append("pass" if m_ok and f_ok else "warn" if m_ok or f_ok else "fail")
+        parts.append(html.table(["claim", "FE reference", "modal model"], rows, classes, text_columns=3))
+        parts.append("<p>Where a claim holds in one model and not in the other, the models disagree about it; "
+                     "that is a finding, and the scene's page shows where the series part.</p>")
+    return html.page("Validation report", "\n".join(parts))
