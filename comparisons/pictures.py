@@ -297,8 +297,14 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
                       clim=colour_range, show_scalar_bar=False, ambient=0.2, diffuse=0.85, specular=0.2,
                       specular_power=20, smooth_shading=False)
 
+    drawn = np.vstack(centrelines)
+    extent = max(np.ptp(drawn[:, 0]), np.ptp(drawn[:, 1]), max(s.x_ref[-1] - s.x_ref[0] for s in shapes))
     width_px, height_px = size
-    main_share, zoom_share = 0.6, 0.74        # of the width; of the right column's height
+    # The main view takes the share of the width that the system's shape asks for (a hanging pendulum is
+    # narrow, one at release is wide); the close-up gets the rest. 0.3 extent for pin and arrow beside it.
+    system_aspect = (np.ptp(drawn[:, 0]) + 0.3 * extent) / (np.ptp(drawn[:, 1]) + 0.3 * extent)
+    main_share = float(np.clip(1.1 * system_aspect * height_px / width_px, 0.42, 0.62))
+    zoom_share = 0.74                         # of the right column's height
     plotter = pv.Plotter(off_screen=True, window_size=size, shape=(2, 2), border=True, border_width=1,
                          border_color="#c9cdd3", col_weights=[main_share, 1 - main_share],
                          row_weights=[zoom_share, 1 - zoom_share], groups=[(np.s_[:], 0)])
@@ -314,8 +320,6 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
         actor = None
         for solid in solids:
             actor = plotter.add_mesh(solid, **mesh_style)
-        drawn = np.vstack(centrelines)
-        extent = max(np.ptp(drawn[:, 0]), np.ptp(drawn[:, 1]), max(s.x_ref[-1] - s.x_ref[0] for s in shapes))
         behind = -3 * max(s.width for s in shapes)    # symbols lie behind the beams
         fit = [np.column_stack([drawn, np.zeros(len(drawn))])]
         if ground_pin is not None:
@@ -326,8 +330,8 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
             if np.min(np.linalg.norm(beam_ends - c[0], axis=1)) <= 1e-6 * extent:
                 _add_hinge(plotter, np.append(c[0], 0.0), 0.3 * 0.03 * extent, -behind, grey)
         if gravity:
-            low, high = drawn.min(axis=0), drawn.max(axis=0)
-            fit.append(_add_gravity_arrow(plotter, np.array([high[0] + 0.12 * extent, high[1], 0.0]),
+            right_edge, top = np.vstack(fit)[:, 0].max(), drawn[:, 1].max()
+            fit.append(_add_gravity_arrow(plotter, np.array([right_edge + 0.1 * extent, top, 0.0]),
                                           0.15 * extent, grey, font))
 
         k, x_zoom = _zoom_site(shapes) if zoom_at is None else (int(zoom_at[0]), float(zoom_at[1]))
@@ -341,14 +345,15 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
 
         _fit_parallel_camera(plotter.renderer, np.vstack(fit), view=(0.0, 0.0, 1.0), up_hint=(0, 1, 0),
                              aspect=main_share * width_px / height_px, margin=0.06, top_reserve=0.14)
-        plotter.add_text(f"{title}\ndeformation \u00d7 {magnification:g}", position="upper_left", font_size=11,
+        plotter.add_text(f"{title}\ndeformation \u00d7 {magnification:g}", position="upper_left", font_size=12,
                          color=ink, font_file=font)
         if elastic:
             plotter.add_text("elastic: colour field zero everywhere", position="lower_left", font_size=8,
                              color=grey, font_file=font)
 
         # ---- close-up: the same solid cut out around the zoom site; seen from +z, turned toward the piece's
-        # start and its +normal side, so the cut rectangle and two long faces show
+        # start and its +normal side, so the cut rectangle and two long faces show. The piece is laid along
+        # the panel, its normal up, whatever its direction in the plane: every close-up reads alike.
         plotter.subplot(0, 1)
         plotter.set_background("#f4f5f7")
         piece = solids[k].extract_subset((first, last, 0, 1, 0, 1)).cast_to_unstructured_grid()
@@ -359,7 +364,7 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
         tangent, normal = section_frames(centrelines[k])
         t3, n3 = np.append(tangent[mid], 0.0), np.append(normal[mid], 0.0)
         _fit_parallel_camera(plotter.renderer, piece.points, view=-0.5 * t3 + 0.35 * n3 + 0.8 * np.array([0, 0, 1]),
-                             up_hint=(0, 1, 0), aspect=(1 - main_share) * width_px / (zoom_share * height_px),
+                             up_hint=n3, aspect=(1 - main_share) * width_px / (zoom_share * height_px),
                              margin=0.2, top_reserve=0.22)
         name = site.label or f"beam {k + 1}"
         plotter.add_text(f"close-up: {name}, x = {site.x_ref[first]:.3f}\u2013{site.x_ref[last]:.3f} m\n"

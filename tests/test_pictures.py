@@ -133,7 +133,8 @@ def test_bent_plastic_beam_shows_its_strain_colours(offscreen):
     image = decoded(png)[..., :3]
     assert image.shape[:2] == (500, 800)
     assert distinct_colours(image) > 20
-    # the close-up (top right) holds the strained piece: warm pixels, red well above blue and green
-    close_up = image[60:350, 490:]
+    # the close-up (top right, above the colour scale) holds the strained piece: warm pixels, red well above
+    # green and blue
+    close_up = image[:350, 520:]
     warm = (close_up[..., 0] > close_up[..., 1] + 0.25) & (close_up[..., 0] > close_up[..., 2] + 0.1)
     assert warm.sum() > 500
