@@ -73,7 +73,7 @@ class BeamShape:
 # ----------------------------------------------------------------------------------------------- geometry
 
 def chord_points(shape: BeamShape) -> np.ndarray:
-    """(n, 2) points of the chord at the beams' material coordinates, in proportion to x_ref."""
+    """(n, 2) points of the chord at the beam's material coordinates, in proportion to x_ref."""
     x, r = shape.x_ref, shape.position
     s = (x - x[0]) / (x[-1] - x[0])
     return r[0] + s[:, None] * (r[-1] - r[0])
@@ -118,11 +118,8 @@ def refined(shape: BeamShape, points: int) -> BeamShape:
         return shape
     from scipy.interpolate import CubicSpline
     x = np.linspace(shape.x_ref[0], shape.x_ref[-1], points)
-    # Only the original points are known; a spline through 2-3 points is a straight line or a parabola anyway.
-    if len(shape.x_ref) >= 4:
-        position = CubicSpline(shape.x_ref, shape.position, axis=0)(x)
-    else:
-        position = np.column_stack([np.interp(x, shape.x_ref, shape.position[:, k]) for k in range(2)])
+    # not-a-knot: through 2 or 3 points the spline is the line or the parabola through them
+    position = CubicSpline(shape.x_ref, shape.position, axis=0)(x)
     return BeamShape(x, position, np.interp(x, shape.x_ref, shape.colour), shape.width, shape.height, shape.label)
 
 
