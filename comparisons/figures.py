@@ -47,8 +47,10 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=()) -> by
         ax.plot(t_fe, x_fe, **FE_STYLE)
     if x_modal is not None:
         ax.plot(t_modal, x_modal, **MODAL_STYLE)
+    t_end = max(np.max(t_fe) if x_fe is not None else 0.0, np.max(t_modal) if x_modal is not None else 0.0)
     for m in marks:
-        ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
+        if m <= t_end:
+            ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
     ax.set(xlabel="t (s)", ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
@@ -93,8 +95,3 @@ def energies(t, series: dict, title: str) -> bytes:
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8, ncol=5)
     return _png(fig)
-
-
-def finite(x) -> np.ndarray:
-    x = np.asarray(x, float)
-    return x[np.isfinite(x)]

@@ -119,8 +119,10 @@ def findings(c: compare.Comparison) -> list[str]:
     for r in c.rows:
         name, _ = figures.label(r["quantity"], n)
         if r.get("max_rel") is None or not np.isfinite(r["max_rel"]):
-            if r.get("peak_ref") == 0:
-                out.append(f"{name}: the reference stays at zero; the modal model's peak is {r['max_abs']:.3g}.")
+            if r["max_abs"] == 0:
+                out.append(f"{name}: zero throughout in both models.")
+            else:
+                out.append(f"{name}: the reference stays at zero; the modal model reaches {r['max_abs']:.3g}.")
             continue
         verdict = ("agree closely" if r["max_rel"] <= 0.02 else "agree" if r["max_rel"] <= 0.1
                    else "disagree noticeably" if r["max_rel"] <= 0.3 else "disagree")
@@ -179,6 +181,9 @@ def _series_figures(c: compare.Comparison) -> str:
     out = []
     for col in c.columns:
         title, unit = figures.label(col, n)
+        if not np.any(c.fem.series[col]) and not np.any(c.modal.series[col]):
+            out.append(f"<p>{html.esc(title)}: zero throughout in both models (the section stays elastic).</p>")
+            continue
         out.append(html.image(figures.overlay(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col],
                                               title, unit), f"{col}: modal and FE"))
         t, x_ref, x_mod, _ = metrics.on_common_grid(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col])

@@ -295,10 +295,12 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     pictures = report.get("pictures_at", [duration / 4, duration / 2, duration])
     if not isinstance(pictures, list) or not pictures:
         r.fail("report.pictures_at", "must be a list of instants (s) at which to draw the beams")
-    pictures = tuple(r.number(x, f"report.pictures_at[{i}]", non_negative=True) for i, x in enumerate(pictures))
+    pictures = [r.number(x, f"report.pictures_at[{i}]", non_negative=True) for i, x in enumerate(pictures)]
     for i, x in enumerate(pictures):
         if x > duration:
             r.fail(f"report.pictures_at[{i}]", f"{x} lies after the end of the run (scene.duration = {duration})")
+    # on the output grid, so both models draw the same instant (the FE keeps a snapshot per sample)
+    pictures = tuple(sorted({round(x / interval) * interval for x in pictures}))
     return Scene(picture_times=pictures, path=str(path), text=text, title=title, duration=duration, output_interval=interval,
                  gravity=gravity, beams=tuple(beams), joints=tuple(joints), loads=tuple(loads), probes=probes,
                  modal=checked, fem=dict(fem), acceptance=dict(acceptance))
