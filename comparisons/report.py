@@ -214,7 +214,7 @@ def _pictures_html(c: compare.Comparison, data: Path) -> str:
     try:
         from . import beam_pictures
     except ImportError as e:
-        return f'<p class="warn">Pictures unavailable: {html.esc(e)} (install the report extra: pyvista).</p>' + link
+        return f'<p class="warn">Pictures unavailable: {html.esc(e)} (pyvista, a dependency of the suite, did not import).</p>' + link
     try:
         figs = beam_pictures.pictures_of(c)
     except Exception as e:                       # a rendering problem must not lose the report

@@ -283,7 +283,12 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     if opts.integrator == "radau":
         stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, opts.atol, h_max)
     wanted = sorted({float(ts) for ts in snapshot_times if 0.0 <= ts <= duration})
-    stops = sorted(set(duration * np.arange(1, chunks + 1) / chunks) | set(wanted))
+    stops = []
+    for ts in sorted(set(duration * np.arange(1, chunks + 1) / chunks) | set(wanted)):
+        if not stops or ts - stops[-1] > 1e-9 * duration:     # round-off twins would make a zero step
+            stops.append(ts)
+        else:
+            stops[-1] = max(stops[-1], ts)
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     for t_stop in stops:
         if t_stop <= t:

@@ -116,8 +116,8 @@ def test_report_pages_load_offline_in_a_browser(report):
     if browser.chromium_path() is None:
         pytest.skip("Debian's chromium is not installed (.ci/run installs it)")
     out, scene = report
-    for name in ("index.html", f"{scene.stem}.html"):
-        check = browser.check_page(out / name)
-        assert check.images > (0 if name == "index.html" else 10), name
-        assert not check.broken_images, (name, check.broken_images)
-        assert not check.network_requests, (name, check.network_requests)
+    index, page = browser.check_pages([out / "index.html", out / f"{scene.stem}.html"])
+    assert index.ok and not index.external_links, index.problems()
+    assert page.ok and not page.external_links, page.problems()
+    # every series overlay and discrepancy plot, the alpha plot, three energy plots and the beam pictures
+    assert page.figures >= 2 * 10 + 1 + 3 + 2, page.figures
