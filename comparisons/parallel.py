@@ -72,15 +72,16 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     for t in tasks:
         Path(t.out).parent.mkdir(parents=True, exist_ok=True)
     order = sorted(range(len(tasks)), key=lambda i: -costs[i])
-    bar = tqdm(total=sum(durations), desc=f"{len(tasks)} runs on {jobs} processes", unit="sim s",
-               disable=not progress, bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} sim s "
-                                                "[{elapsed}<{remaining}]")
+    # progress in estimated work, not simulated seconds: an FE second costs many modal seconds
+    weight = {t: c / max(d, 1e-300) for t, c, d in zip(tasks, costs, durations)}
+    bar = tqdm(total=float(sum(costs)), desc=f"{len(tasks)} runs on {jobs} processes", disable=not progress,
+               bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]")
     outcomes: list[Outcome | None] = [None] * len(tasks)
     _single_threaded_env()
     if jobs <= 1:
         for i in order:
             outcomes[i] = _run(tasks[i], None)
-            bar.update(durations[i])
+            bar.update(costs[i])
         bar.close()
         return outcomes
     ctx = mp.get_context("spawn")          # a fresh interpreter: no inherited numba or BLAS threads
@@ -94,13 +95,15 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
             while pending:
                 while not queue.empty():
                     task, t = queue.get_nowait()
-                    reached[task] = min(t, limit[task])
+                    reached[task] = min(t, limit[task]) * weight[task]
                 for f in [f for f in pending if f.done()]:
                     pending.discard(f)
                     i = futures[f]
                     outcomes[i] = f.result()
-                    reached[tasks[i]] = limit[tasks[i]]
-                    bar.set_postfix_str(f"done: {Path(tasks[i].out).name}", refresh=False)
+                    reached[tasks[i]] = costs[i]
+                    finished = len(tasks) - len(pending)
+                    bar.set_postfix_str(f", {finished}/{len(tasks)} done, last {Path(tasks[i].out).name}",
+                                        refresh=False)
                 bar.n = sum(reached.values())
                 bar.refresh()
                 time.sleep(0.25)
