@@ -54,16 +54,16 @@ def _bench(args) -> int:
 
 def _compare(args) -> int:
     from . import compare
-    from .parallel import Task, run_tasks
+    from .parallel import Task, cost, run_tasks
 
     scene = load_scene(args.scene)
     paths = {"modal": args.modal_result, "fem": args.fem_result}
     missing = [m for m in MODELS if not paths[m]]
     if missing:
         tasks = [Task(str(scene.path), m, str(Path(args.out) / f"{scene.name}.{m}.h5")) for m in missing]
-        for t, o in zip(tasks, run_tasks(tasks, [scene.duration] * len(tasks), [1.0 if t.model == "modal" else 10.0
-                                                                                 for t in tasks],
-                                         jobs=min(args.jobs, len(tasks)), progress=not args.quiet)):
+        outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
+                                jobs=min(args.jobs, len(tasks)), progress=not args.quiet)
+        for t, o in zip(tasks, outcomes):
             if o.status.startswith("error"):
                 print(f"{args.scene}: {t.model} run failed: {o.message}", file=sys.stderr)
                 return 1

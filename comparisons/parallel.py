@@ -17,7 +17,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 # relative cost per simulated second at the scenes' own options, measured: the order tasks start in
-_COST = {"fem": 10.0, "modal": 1.0}
+_COST = {"fem": 1.5, "modal": 1.5}
 
 
 @dataclass(frozen=True)
@@ -62,13 +62,26 @@ def _run(task: Task, queue) -> Outcome:
                        "".join(traceback.format_exception_only(type(e), e)).strip())
 
 
-def cost(task: Task, duration: float, n_beams: int, plastic: bool) -> float:
-    return _COST[task.model] * duration * n_beams * (3.0 if plastic else 1.0)
+def cost(task: Task, scene) -> float:
+    """Rough wall seconds of a run (2-core machine, measured), to start the longest first."""
+    plastic = any(b.material == "elastic-plastic" for b in scene.beams)
+    c = _COST[task.model] * scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
+    if task.model == "fem":
+        fem = scene.fem
+        if fem.get("resolution") == "reference":
+            c *= 8.0                    # twice the elements, an eighth of the step
+    return c
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
-              progress: bool = True) -> list[Outcome]:
-    """Run every task; returns outcomes in the order of ``tasks``. Each writes its own result file."""
+              progress: bool = True, after=None) -> tuple[list[Outcome], list]:
+    """Run every task; returns (outcomes in the order of ``tasks``, the follow-ups' values).
+
+    Each task writes its own result file. ``after(outcome)``, called in this process as each
+    task finishes, may return ``(function, args, cost)``: a follow-up (say, a report page once
+    its scene's runs are in) that the same workers run while the other tasks go on; a
+    picklable module-level function.
+    """
     for t in tasks:
         Path(t.out).parent.mkdir(parents=True, exist_ok=True)
     order = sorted(range(len(tasks)), key=lambda i: -costs[i])
@@ -77,19 +90,27 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     bar = tqdm(total=float(sum(costs)), desc=f"{len(tasks)} runs on {jobs} processes", disable=not progress,
                bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]")
     outcomes: list[Outcome | None] = [None] * len(tasks)
+    extras = []
     _single_threaded_env()
     if jobs <= 1:
         for i in order:
             outcomes[i] = _run(tasks[i], None)
             bar.update(costs[i])
+            follow = after(outcomes[i]) if after else None
+            if follow:
+                fn, args, c = follow
+                bar.total += c
+                extras.append(fn(*args))
+                bar.update(c)
         bar.close()
-        return outcomes
+        return outcomes, extras
     ctx = mp.get_context("spawn")          # a fresh interpreter: no inherited numba or BLAS threads
     with ctx.Manager() as manager:
         queue = manager.Queue()
         with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
             futures = {pool.submit(_run, tasks[i], queue): i for i in order}
-            reached = {}                           # task -> simulated time it has reached
+            followers = {}
+            reached = {}                           # task -> estimated work done
             limit = dict(zip(tasks, durations))
             pending = set(futures)
             while pending:
@@ -98,14 +119,25 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
                     reached[task] = min(t, limit[task]) * weight[task]
                 for f in [f for f in pending if f.done()]:
                     pending.discard(f)
+                    if f in followers:
+                        extras.append(f.result())
+                        reached[f] = followers[f]
+                        continue
                     i = futures[f]
                     outcomes[i] = f.result()
                     reached[tasks[i]] = costs[i]
-                    finished = len(tasks) - len(pending)
-                    bar.set_postfix_str(f", {finished}/{len(tasks)} done, last {Path(tasks[i].out).name}",
+                    finished = sum(o is not None for o in outcomes)
+                    bar.set_postfix_str(f", {finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
                                         refresh=False)
+                    follow = after(outcomes[i]) if after else None
+                    if follow:
+                        fn, args, c = follow
+                        g = pool.submit(fn, *args)
+                        followers[g] = c
+                        pending.add(g)
+                        bar.total += c
                 bar.n = sum(reached.values())
                 bar.refresh()
                 time.sleep(0.25)
     bar.close()
-    return outcomes
+    return outcomes, extras

@@ -36,42 +36,61 @@ def result_path(data: Path, scene: Scene, model: str) -> Path:
     return data / f"{scene.name}.{model}.h5"
 
 
+PAGE_COST = 8.0          # a page's figures and pictures, in the units of parallel.cost
+
+
 def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True) -> Path:
-    """Run, compare and write; returns the index page. Scenes are all validated before any run."""
+    """Run, compare and write; returns the index page. Scenes are all validated before any run.
+
+    A scene's page is built by the same workers as soon as its two runs are in, while the
+    longer runs go on."""
     t0 = time.perf_counter()
     scenes = [load_scene(p) for p in scene_paths]
     out, data = Path(out_dir), Path(out_dir) / "data"
+    out.mkdir(parents=True, exist_ok=True)
     tasks, durations, costs = [], [], []
     for s in scenes:
-        plastic = any(b.material == "elastic-plastic" for b in s.beams)
         for m in MODELS:
             task = Task(str(s.path), m, str(result_path(data, s, m)))
             tasks += [task]
             durations.append(s.duration)
-            costs.append(cost(task, s.duration, len(s.beams), plastic))
-    outcomes = run_tasks(tasks, durations, costs, jobs=jobs, progress=progress)
-    by_scene = {}
-    for o in outcomes:
-        by_scene.setdefault(o.task.scene_path, {})[o.task.model] = o
-    pages = []
-    for s in scenes:
-        pages.append(_scene_page(s, out, data, by_scene[str(s.path)]))
+            costs.append(cost(task, s))
+    done: dict[str, dict] = {}
+
+    def after(outcome):
+        runs = done.setdefault(outcome.task.scene_path, {})
+        runs[outcome.task.model] = outcome
+        if len(runs) == len(MODELS):
+            return write_scene_page, (outcome.task.scene_path, str(out), runs), PAGE_COST
+        return None
+
+    run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
+    pages = [_scene_summary(s, data, done[str(s.path)]) for s in scenes]
     claims = paper_claims([p for p in pages if p.comparison is not None])
     index = out / "index.html"
     index.write_text(_index(pages, claims, time.perf_counter() - t0))
     return index
 
 
-def _scene_page(scene: Scene, out: Path, data: Path, outcomes: dict) -> ScenePage:
-    file = f"{scene.name}.html"
-    problem = "; ".join(f"{MODEL_TITLES[m]}: {o.message}" for m, o in outcomes.items() if o.status.startswith("error"))
+def _problem(outcomes: dict) -> str:
+    return "; ".join(f"{MODEL_TITLES[m]}: {o.message}" for m, o in outcomes.items() if o.status.startswith("error"))
+
+
+def _scene_summary(scene: Scene, data: Path, outcomes: dict) -> ScenePage:
+    """The comparison again, in this process (cheap: metrics only), for the index and the claims."""
+    problem = _problem(outcomes)
     cmp = None
     if not problem:
-        modal, fem = (read_result(result_path(data, scene, m)) for m in ("modal", "fem"))
-        cmp = compare.compare_results(scene, modal, fem)
-    page = ScenePage(scene, file, cmp, outcomes, problem)
-    (out / file).write_text(_scene_html(page, data))
-    return page
+        cmp = compare.compare_results(scene, *(read_result(result_path(data, scene, m)) for m in ("modal", "fem")))
+    return ScenePage(scene, f"{scene.name}.html", cmp, outcomes, problem)
+
+
+def write_scene_page(scene_path: str, out_dir: str, outcomes: dict) -> str:
+    """One scene's page from its result files (runs in a worker process)."""
+    scene, out = load_scene(scene_path), Path(out_dir)
+    page = _scene_summary(scene, out / "data", outcomes)
+    (out / page.file).write_text(_scene_html(page, out / "data"))
+    return page.file
 
 
 # ---------------------------------------------------------------- scene page

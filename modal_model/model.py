@@ -108,7 +108,10 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     n = lay.n_axial + lay.n_transverse
     level = LEVELS[opts.stiffening]
     plastic = [bool(bm.plastic and opts.plasticity == "fibre-grid") for bm in system.beams]
-    n1, n2 = opts.grid if any(plastic) else (1, 1)
+    # arrays sized by the grid option even for an elastic system: the kernels' types then do not
+    # depend on the material, so an elastic and an elasto-plastic scene share one compile; an
+    # elastic beam does no fibre work (n1 = 0 in its record)
+    n1, n2 = opts.grid if opts.plasticity == "fibre-grid" else (1, 1)
     nq = opts.quadrature_points if level == stiffening.FULL else 1
     P, nl = len(probes), PROBE_LAYERS
     beams = np.zeros(nb, beam_dtype(n, nq, n1, n2, P, nl))
