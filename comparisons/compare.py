@@ -59,9 +59,19 @@ def outer_angular_acceleration(result: Result):
     return metrics.angular_acceleration(result.t, result.series[f"omega_{n}"])
 
 
+def vibration_floor_hz(scene: Scene) -> float:
+    """Half the lowest first bending frequency of the scene's beams, simply supported,
+    (pi / l)^2 sqrt(E I / mu) / 2 pi: the dominant frequency is sought above it, so that
+    the slow swing of a pendulum is not taken for the beam's vibration."""
+    f1 = [(np.pi / b.length) ** 2 * np.sqrt(b.youngs_modulus * b.width * b.height ** 3 / 12
+                                             / (b.density * b.width * b.height)) / (2 * np.pi) for b in scene.beams]
+    return 0.5 * min(f1)
+
+
 def compare_results(scene: Scene, modal: Result, fem: Result) -> Comparison:
     columns = compared_columns(scene, modal, fem)
-    rows = metrics.compare_series(fem.t, fem.series, modal.t, modal.series, columns)
+    rows = metrics.compare_series(fem.t, fem.series, modal.t, modal.series, columns,
+                                  min_frequency_hz=vibration_floor_hz(scene))
     grid = metrics.on_common_grid(fem.t, fem.t, modal.t, modal.t)[3]
     # without E_numerical: the FE's closes its balance by definition, so leaving it out shows the
     # generalised-alpha dissipation; the modal model's is zero

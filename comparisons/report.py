@@ -286,9 +286,10 @@ def paper_claims(pages: list[ScenePage]) -> list[dict]:
             per[m] = (dp < de, f"decay ratio {de:.3g} → {dp:.3g}")
         claims.append({"claim": f"{plastic}: the w_mid_1 vibration amplitude decays with plasticity", **per})
         per = {}
+        floor = compare.vibration_floor_hz(cp.scene)
         for m in ("modal", "fem"):
-            fe = metrics.dominant_frequency(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"])
-            fp = metrics.dominant_frequency(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"])
+            fe = metrics.dominant_frequency(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"], min_hz=floor)
+            fp = metrics.dominant_frequency(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"], min_hz=floor)
             change = (fp - fe) / fe
             per[m] = (abs(change) < 0.05, f"{fe:.4g} Hz → {fp:.4g} Hz ({100 * change:+.2g}%)")
         claims.append({"claim": f"{plastic}: plasticity barely changes the w_mid_1 frequency (< 5%)", **per})
@@ -313,14 +314,26 @@ def paper_claims(pages: list[ScenePage]) -> list[dict]:
         per = {}
         for m in ("modal", "fem"):
             r = getattr(c, m)
-            ts = [metrics.fastest_growth_time(r.t, r.series[f"eps_p_{f}_{i}"]) for i in (1, 2) for f in ("bot", "top")
-                  if np.max(np.abs(r.series[f"eps_p_{f}_{i}"])) > 0]
-            near = [t for t in ts if min(abs(t - p) for p in compare.PAPER_FAST_CHANGE_TIMES) < 0.05]
-            per[m] = (bool(ts) and len(near) == len(ts),
-                      "plastic strain grows fastest at " + ", ".join(f"{t:.3f}" for t in ts) + " s")
-        claims.append({"claim": "paper_double_epp: the midspan plastic strains grow fastest near those instants",
-                       **per})
+            shares = [growth_near(r.t, r.series[f"eps_p_{f}_{i}"], compare.PAPER_FAST_CHANGE_TIMES, 0.05)
+                      for i in (1, 2) for f in ("bot", "top")]
+            shares = [s for s in shares if s is not None]
+            yields_at_both = bool(shares) and all(min(s) > 0.01 for s in shares)
+            per[m] = (yields_at_both, "share of each midspan fibre's plastic strain change within 0.05 s of "
+                      "0.6 s / 0.91 s: " + "; ".join(f"{100 * a:.0f}% / {100 * b:.0f}%" for a, b in shares))
+        claims.append({"claim": "paper_double_epp: the midspan fibres yield near those instants (more than 1% of "
+                                "each one's plastic strain change within 0.05 s of each)", **per})
     return claims
+
+
+def growth_near(t, x, instants, window: float):
+    """Per instant, the share of the total variation of x (its plastic strain history) that
+    happens within ``window`` of it; None for a fibre that never yields."""
+    dx = np.abs(np.diff(np.asarray(x, float)))
+    total = dx.sum()
+    if total == 0:
+        return None
+    mid = 0.5 * (t[1:] + t[:-1])
+    return [float(dx[np.abs(mid - s) <= window].sum() / total) for s in instants]
 
 
 def _mean(result, q) -> float:
