@@ -57,6 +57,21 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=()) -> by
     return _png(fig)
 
 
+def elastic_and_plastic(entries, title: str, unit: str) -> bytes:
+    """The paper's comparison: an elastic and an elasto-plastic run of one system, both models.
+
+    entries: (label, t, x, model, plastic) with model "fem" or "modal"."""
+    fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
+    colours = {False: "tab:blue", True: "tab:orange"}
+    for name, t, x, model, plastic in entries:
+        ax.plot(t, x, color=colours[plastic], lw=1.2 if model == "fem" else 0.9,
+                ls="-" if model == "fem" else "--", label=name)
+    ax.set(xlabel="t (s)", ylabel=unit, title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="best", fontsize=7, ncol=2)
+    return _png(fig)
+
+
 def discrepancy(t, difference, title: str, unit: str, peak: float) -> bytes:
     """modal - FE on the common grid, with a right axis in percent of the reference's peak."""
     fig, ax = plt.subplots(figsize=(7.0, 2.2), layout="constrained")

@@ -128,7 +128,9 @@ def _status(c: compare.Comparison) -> str:
 
 
 def _pct(x) -> str:
-    return "nan" if x is None or not np.isfinite(x) else f"{100 * x:.2g}%"
+    if x is None or not np.isfinite(x):
+        return "nan"
+    return f"{100 * x:.0f}%" if abs(x) >= 0.1 else f"{100 * x:.2g}%"
 
 
 def findings(c: compare.Comparison) -> list[str]:
@@ -343,6 +345,47 @@ def _mean(result, q) -> float:
 
 # ---------------------------------------------------------------- index
 
+def index_findings(pages: list[ScenePage]) -> list[str]:
+    """Per scene, in words: the quantities on which the modal model is far from the reference."""
+    out = []
+    for p in pages:
+        c = p.comparison
+        if c is None:
+            out.append(f"{p.scene.title}: no comparison ({p.problem}).")
+            continue
+        n = len(p.scene.beams)
+        rows = [r for r in c.rows if r.get("max_rel") is not None and np.isfinite(r["max_rel"])]
+        far = sorted((r for r in rows if r["max_rel"] > 0.1), key=lambda r: -r["max_rel"])
+        close = [r for r in rows if r["max_rel"] <= 0.02]
+        text = f"{p.scene.title}: "
+        if far:
+            text += "the modal model departs from the reference on " + ", ".join(
+                f"{figures.label(r['quantity'], n)[0]} ({_pct(r['max_rel'])} of peak)" for r in far) + ". "
+        else:
+            text += "the modal model stays within 10% of the reference's peak on every quantity. "
+        if close:
+            text += "Within 2%: " + ", ".join(figures.label(r["quantity"], n)[0] for r in close) + "."
+        out.append(text)
+    return out
+
+
+def _pair_figures(pages: list[ScenePage]) -> str:
+    found = {p.scene.name: p.comparison for p in pages if p.comparison is not None}
+    out = []
+    for elastic, plastic in PAIRS:
+        if elastic not in found or plastic not in found:
+            continue
+        n = len(found[plastic].scene.beams)
+        for q in ("w_mid_1", "M_mid_1"):
+            entries = [(f"{MODEL_TITLES[m]}, {'elasto-plastic' if p else 'elastic'}", getattr(c, m).t,
+                        getattr(c, m).series[q], m, p)
+                       for p, c in ((False, found[elastic]), (True, found[plastic])) for m in ("fem", "modal")]
+            title, unit = figures.label(q, n)
+            title = f"{found[plastic].scene.title.replace(', elasto-plastic', '')}: {title}"
+            out.append(html.image(figures.elastic_and_plastic(entries, title, unit), f"{plastic}: {q}"))
+    return "".join(out)
+
+
 def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
     parts = ["<h1>Validation report: modal model against the FE reference</h1>",
              f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
@@ -366,8 +409,15 @@ def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
     for p in pages:       # the page column as links
         table = table.replace(f"<td>{p.file}</td>", f'<td><a href="{p.file}">{p.file}</a></td>')
     parts.append(table)
+    parts.append("<h2>Where the models part</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>'
+                                                             for f in index_findings(pages)))
+    figs = _pair_figures(pages)
+    if figs:
+        parts.append("<h2>Elastic and elasto-plastic, both models</h2>" + figs)
     if claims:
-        parts.append("<h2>The paper's claims, checked on both models</h2>")
+        parts.append("<h2>The paper's claims, checked on both models</h2><p>MODEL.md section 1; the paper makes "
+                     "the mean, amplitude and frequency claims for the single pendulum, and they are tried on "
+                     "the double pendulum too.</p>")
         rows, classes = [], []
         for cl in claims:
             m_ok, m_txt = cl["modal"]
