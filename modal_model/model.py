@@ -231,8 +231,9 @@ SNAPSHOT_STATIONS = 41       # centre-line points per beam of an elastic beam's 
 def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
     """Centre line and plastic strain of every beam at the state of the last accepted step.
 
-    Stations are the beam ends and the plastic cell centres (41 points for an elastic
-    grid-free beam); the plastic strain at a station is the largest |eps_p| of its cell column.
+    Stations are the beam ends, the plastic cell centres (41 points for an elastic grid-free
+    beam) and the probe points; the plastic strain at a station is the largest |eps_p| of the
+    cell column that holds it.
     """
     w, h = work[0], hist[0]
     level = data.level
@@ -242,6 +243,7 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
         l = bm.length
         n1 = int(rec["n1"])
         x = np.concatenate([[0.0], (np.arange(n1) + 0.5) * l / n1, [l]]) if n1 else np.linspace(0, l, SNAPSHOT_STATIONS)
+        x = np.unique(np.concatenate([x, rec["probe_x"]]))
         sh = shapes_of[b]
         phi1, _, phi2, _, _ = sh(x)
         p = w["p"][b]
@@ -254,7 +256,7 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
         eps = np.zeros(len(x))
         if n1:
             column = np.abs(h["eps_p"][b, :n1, :int(rec["n2"])]).max(axis=1)
-            eps[1:-1], eps[0], eps[-1] = column, column[0], column[-1]
+            eps = column[np.clip((x / l * n1).astype(int), 0, n1 - 1)]
         strains.append(eps)
         stations.append(x)
     return positions, strains, stations

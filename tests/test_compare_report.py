@@ -121,3 +121,28 @@ def test_report_pages_load_offline_in_a_browser(report):
     assert page.ok and not page.external_links, page.problems()
     # every series overlay and discrepancy plot, the alpha plot, three energy plots and the beam pictures
     assert page.figures >= 2 * 10 + 1 + 3 + 2, page.figures
+
+
+def test_beam_snapshots_agree_with_the_series_they_were_taken_with(report):
+    """The pictures' centre lines are the runs' own state: the chord of each snapshot gives theta_i
+    (exactly, both define it as atan2 of tip - root), beams stay joined at the hinge, and the point at
+    l/2 sits w_mid_i off the chord (a station of both: a node of the FE mesh, a probe of the modal model)."""
+    from comparisons.results import read_result
+
+    out, scene = report
+    for model in ("fem", "modal"):
+        r = read_result(out / "data" / f"{scene.stem}.{model}.h5")
+        snaps = r.snapshots
+        assert len(snaps["t"]) == 3
+        for k, ts in enumerate(snaps["t"]):
+            i = int(np.argmin(np.abs(r.t - ts)))
+            assert abs(r.t[i] - ts) < 1e-9
+            for b in range(2):
+                p, x = snaps["position"][b][k], snaps["x_ref"][b]
+                chord = p[-1] - p[0]
+                assert np.arctan2(chord[1], chord[0]) == pytest.approx(r.series[f"theta_{b + 1}"][i], abs=1e-12)
+                normal = np.array([-chord[1], chord[0]]) / np.linalg.norm(chord)
+                mid = np.array([np.interp(0.5, x, p[:, c]) for c in range(2)])
+                w = r.series[f"w_mid_{b + 1}"][i]
+                assert (mid - p[0]) @ normal == pytest.approx(w, rel=1e-9, abs=1e-15), (model, b, ts)
+            np.testing.assert_allclose(snaps["position"][0][k][-1], snaps["position"][1][k][0], atol=1e-12)
