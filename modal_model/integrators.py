@@ -11,6 +11,17 @@ state, before the step that contains it is committed).
   module globals: numba caches a compiled function on disk only when its callees
   are globals (a function passed as an argument is a run-time address), and the
   cache is what turns a 10-30 s compile into a 0.5 s load.
+- ``rk4_advance``: classical Runge-Kutta 4 with an embedded third-order estimate from
+  the first-same-as-last stage, so 4 right-hand sides per step instead of DOPRI5's 6.
+  The point is stability, not accuracy: with dynamic axial modes (omega up to ~4e4
+  rad/s) an explicit step is held at the stability limit on the imaginary axis, which
+  is |h omega| = 2.83 for RK4 against about 1 for DOPRI5 as its controller runs it
+  (DOPRI5's polynomial is weakly unstable there, |R(1.5i)| = 1.003). RK4 damps the
+  unresolved axial vibration (|R(2.5i)| = 0.51): numerical dissipation, not physics.
+  Where the axial vibration is driven instead (yield events keep exciting it in the
+  elastic-plastic scenes) it must be resolved to atol, and there the lower order costs
+  as many right-hand sides as DOPRI5 saves; with quasi-static axial modes nothing is
+  stability-limited and DOPRI5 is the cheaper of the two.
 - ``RadauStepper``: scipy's implicit Radau IIA (order 5), for stiff settings such as
   dynamic axial modes with large tolerances; one Python call per step, so it takes
   the three functions as arguments.
@@ -151,6 +162,117 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             for i in range(n):
                 y[i] = ynew[i]
                 k1[i] = k7[i]
+            t = t_new
+            h = hnew
+        else:
+            h = h / min(facc1, fac11 / safe)
+            reject = True
+            stats[1] += 1
+    return OK, t, h, i_sample
+
+
+# Embedded estimate of rk4_advance: y_hat = y + h (k1/6 + k2/3 + k3/3 + k5/6), k5 = f(t + h, y_new),
+# satisfies the four order-3 conditions, so y_new - y_hat = h (k4 - k5) / 6 is the local error of
+# a third-order method, O(h^4), and costs nothing: k5 is the next step's k1.
+RK4_ERROR_WEIGHT = 1 / 6
+
+
+@njit(cache=True)
+def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+                rtol, atol, h_max, max_steps, stats):
+    """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
+
+    Same contract as ``dopri5_advance``. stats: [accepted, rejected, rhs evaluations].
+    """
+    n = y.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    yt = np.empty(n)
+    ynew = np.empty(n)
+    ys = np.empty(n)
+    # PI controller in Hairer's parametrisation, exponent 1/4 for an O(h^4) estimate. A larger beta
+    # rejects fewer steps at the stability limit (beta 0.04: 27 % of steps rejected, 0.08: 17 %), but it
+    # also lowers the error the controller settles at, safe^(1 / (expo1 - beta)), which shrinks
+    # accuracy-limited steps (beta 0.1: 22 % more steps in the elastic-plastic scenes).
+    beta, safe, facc1, facc2 = 0.08, 0.9, 5.0, 0.1
+    expo1 = 0.25 - 0.75 * beta
+    facold = 1e-4
+    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
+        sample(t_samples[i_sample], y, ctx, rows[i_sample])
+        i_sample += 1
+    rhs(t, y, ctx, k1)
+    stats[2] += 1
+    steps = 0
+    reject = False
+    while t < t_stop:
+        if steps >= max_steps:
+            return TOO_MANY_STEPS, t, h, i_sample
+        if h > h_max:
+            h = h_max
+        last = t + 1.01 * h >= t_stop
+        if last:
+            h = t_stop - t
+        if h <= 1e-14 * max(1.0, abs(t)):
+            return STEP_TOO_SMALL, t, h, i_sample
+        half = 0.5 * h
+        for i in range(n):
+            yt[i] = y[i] + half * k1[i]
+        rhs(t + half, yt, ctx, k2)
+        for i in range(n):
+            yt[i] = y[i] + half * k2[i]
+        rhs(t + half, yt, ctx, k3)
+        for i in range(n):
+            yt[i] = y[i] + h * k3[i]
+        rhs(t + h, yt, ctx, k4)
+        for i in range(n):
+            ynew[i] = y[i] + h * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) / 6.0
+        rhs(t + h, ynew, ctx, k5)
+        stats[2] += 4
+        steps += 1
+        err = 0.0
+        for i in range(n):
+            sk = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            e = h * RK4_ERROR_WEIGHT * (k4[i] - k5[i]) / sk
+            err += e * e
+        err = np.sqrt(err / n)
+        if not np.isfinite(err):
+            if h < 1e-12:
+                return NOT_FINITE, t, h, i_sample
+            h *= 0.1
+            reject = True
+            stats[1] += 1
+            continue
+        fac11 = err ** expo1
+        if err <= 1.0:
+            fac = fac11 / facold**beta
+            fac = max(facc2, min(facc1, fac / safe))
+            hnew = h / fac
+            facold = max(err, 1e-4)
+            if reject:
+                hnew = min(hnew, h)
+            reject = False
+            t_new = t_stop if last else t + h
+            # cubic Hermite dense output from the values and slopes (k1, k5) at both ends, evaluated
+            # before the step's history is committed; its error h^4 |y''''| / 384 is of the order
+            # of the local error the controller allows
+            while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
+                s = (t_samples[i_sample] - t) / h
+                s2 = s * s
+                w_new = 3.0 * s2 - 2.0 * s2 * s
+                w_k1 = h * (s - 2.0 * s2 + s2 * s)
+                w_k5 = h * (s2 * s - s2)
+                for i in range(n):
+                    ys[i] = y[i] + w_new * (ynew[i] - y[i]) + w_k1 * k1[i] + w_k5 * k5[i]
+                sample(t_samples[i_sample], ys, ctx, rows[i_sample])
+                i_sample += 1
+            commit(t_new, ynew, ctx)
+            stats[0] += 1
+            for i in range(n):
+                y[i] = ynew[i]
+                k1[i] = k5[i]
             t = t_new
             h = hnew
         else:

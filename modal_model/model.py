@@ -241,10 +241,11 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     stepper = None
     if opts.integrator == "radau":
         stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, opts.atol, h_max)
+    explicit_advance = integrators.rk4_advance if opts.integrator == "rk4" else integrators.dopri5_advance
     for c in range(1, chunks + 1):
         t_stop = duration * c / chunks
         if stepper is None:
-            status, t, h, i_sample = integrators.dopri5_advance(
+            status, t, h, i_sample = explicit_advance(
                 ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                 opts.rtol, opts.atol, h_max, 10**8, stats)
         else:

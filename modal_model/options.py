@@ -55,8 +55,10 @@ SPECS: dict[str, OptionSpec] = {
         "simply-supported", "transverse mode family (cantilever for a beam clamped to its frame)",
         modes.TRANSVERSE_FAMILIES),
     "integrator": OptionSpec(
-        "dopri5", "time integrator: adaptive explicit Dormand-Prince 5(4), or implicit Radau IIA (stiff)",
-        ("dopri5", "radau")),
+        "dopri5", "time integrator: adaptive explicit Dormand-Prince 5(4); adaptive classical Runge-Kutta 4 "
+        "with an embedded third-order error estimate (FSAL), stable up to h omega = 2.83 on the imaginary axis, "
+        "which damps unresolved axial vibration; or implicit Radau IIA (stiff)",
+        ("dopri5", "rk4", "radau")),
     "rtol": OptionSpec(1e-7, "relative error tolerance of the integrator", kind=float, minimum=0.0,
                        exclusive_minimum=True),
     "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
