@@ -1,0 +1,60 @@
+"""The adaptive RK4 driver: it integrates the same equations as DOPRI5, is fourth order, and saves
+right-hand sides where the axial modes hold an explicit step at its stability limit."""
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from comparisons.scene import load_scene
+from comparisons.to_modal import run_modal
+from modal_model import Beam, ModalOptions, Pin, System, simulate
+
+from conftest import PAPER
+
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
+
+
+@pytest.fixture(scope="module")
+def single_elastic():
+    return replace(load_scene(SCENES / "paper_single_elastic.toml"), duration=0.2)
+
+
+def test_rk4_agrees_with_dopri5_on_the_paper_single_pendulum(single_elastic):
+    rtol, atol = 1e-9, 1e-12
+    runs = {name: run_modal(single_elastic, integrator=name, rtol=rtol, atol=atol) for name in ("dopri5", "rk4")}
+    assert all(r.ok for r in runs.values())
+    for column in ("theta_1", "w_mid_1", "M_mid_1"):
+        reference = runs["dopri5"].series[column]
+        difference = np.abs(runs["rk4"].series[column] - reference).max() / np.abs(reference).max()
+        # DOPRI5 is held at its stability limit by the axial modes and lands far inside the tolerance
+        # (~1e-12 of peak), so the difference is RK4's own global error: a few rtol for the curvature
+        # M_mid (the third mode weighs 9 times in it), less for w_mid and theta. The samples are
+        # dense output, so this also bounds the Hermite interpolation error.
+        assert difference < 50 * rtol, f"{column}: {difference:.2e} of peak"
+
+
+def test_rk4_needs_far_fewer_right_hand_sides_with_dynamic_axial_modes(single_elastic):
+    """The reason for the driver: stable to |h omega| = 2.83 against DOPRI5's ~1, with 4 evaluations a step, not 6."""
+    runs = {name: run_modal(single_elastic, integrator=name) for name in ("dopri5", "rk4")}
+    rhs = {name: r.stats["rhs_evaluations"] for name, r in runs.items()}
+    assert rhs["rk4"] < 0.4 * rhs["dopri5"], rhs          # measured 0.25 at the paper's rtol 1e-7
+
+
+def test_rk4_converges_with_fourth_order():
+    """A smooth problem (rigid axial, one bending mode) with the step fixed by max_step: error ~ h^4."""
+    system = System(beams=(Beam(**PAPER),), joints=(Pin(0),))
+    options = dict(axial="rigid", transverse_modes=1)
+    duration, output_interval = 0.2, 5e-4
+    reference = simulate(system, duration, output_interval,
+                         ModalOptions(**options, integrator="dopri5", rtol=1e-12, atol=1e-14))
+    errors = []
+    for step in (2e-3, 1e-3, 5e-4):
+        # tolerances this loose never reject, so every step is max_step (the 100 chunks of 2 ms end on step ends)
+        res = simulate(system, duration, output_interval,
+                       ModalOptions(**options, integrator="rk4", rtol=1.0, atol=1.0, max_step=step))
+        assert res.stats["rejected_steps"] == 0
+        errors.append(max(np.abs(res.series[c] - reference.series[c]).max() for c in ("theta_1", "w_mid_1")))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    # the smallest error (~6e-10 rad) is far above DOPRI5's at rtol 1e-12, so the reference does not blur it
+    assert orders == pytest.approx([4.0, 4.0], abs=0.2), f"errors {errors}, orders {orders}"
