@@ -331,7 +331,8 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         t_fail=None if status == integrators.OK else float(t),
         metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes),
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
-                  "E_grav datum": "global origin", "E_numerical": "none: explicit Runge-Kutta has no designed dissipation"})
+                  "E_grav datum": "global origin", "E_numerical": "not tracked (0): explicit Runge-Kutta has no designed dissipation; "
+                                                   "RK4 damps unresolved axial vibration, ~1e-12 J in the paper's runs"})
     if snaps["t"]:
         result.snapshots = {"t": np.array(snaps["t"]), "x_ref": snaps["x_ref"],
                             "position": [np.array([p[b] for p in snaps["position"]]) for b in range(len(system.beams))],
