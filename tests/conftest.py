@@ -1,3 +1,12 @@
+import os
+from pathlib import Path
+
+# The tests compile many model shapes, each once; LLVM at -O1 compiles about 20% faster than at
+# -O3 (measured on the modal tests) and computes the same numbers (no fast-math). A cache of their
+# own keeps these builds apart from the package's.
+os.environ.setdefault("NUMBA_OPT", "1")
+os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".numba-cache-tests"))
+
 import numpy as np
 import pytest
 
