@@ -62,6 +62,45 @@ def _run(task: Task, queue) -> Outcome:
                        "".join(traceback.format_exception_only(type(e), e)).strip())
 
 
+def _compile(scene_paths: list[str], model: str) -> float:
+    """Run each scene for two output samples: compiles (or loads) every kernel shape it needs."""
+    _single_threaded_env()
+    from dataclasses import replace
+
+    from .runs import RUNNERS
+    from .scene import load_scene
+
+    t0 = time.perf_counter()
+    for path in scene_paths:
+        scene = load_scene(path)
+        RUNNERS[model](replace(scene, duration=2 * scene.output_interval, picture_times=()))
+    return time.perf_counter() - t0
+
+
+def compile_first(scene_paths: list[str], models, jobs: int = 2, progress: bool = True) -> None:
+    """Compile each model's kernels for these scenes before runs go parallel.
+
+    numba's disk cache has no lock between processes: two processes compiling new shapes of
+    the same function can overwrite each other's entries, and a later load then gets the wrong
+    code (seen as a shape error). Here one process per model compiles, in turn, every shape its
+    scenes need; the models' kernels live in different files, so the two never share an entry.
+    Runs that follow only read the cache. With a warm cache this costs about a second.
+    """
+    bar = tqdm(total=len(models), desc="compiling the kernels (cached after the first time)",
+               disable=not progress, bar_format="{desc}: {n}/{total} models [{elapsed}]")
+    if jobs <= 1:
+        for m in models:
+            _compile(scene_paths, m)
+            bar.update()
+    else:
+        ctx = mp.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(jobs, len(models)), mp_context=ctx) as pool:
+            for f in [pool.submit(_compile, list(scene_paths), m) for m in models]:
+                f.result()
+                bar.update()
+    bar.close()
+
+
 def cost(task: Task, scene) -> float:
     """Rough wall seconds of a run (2-core machine, measured), to start the longest first."""
     plastic = any(b.material == "elastic-plastic" for b in scene.beams)
