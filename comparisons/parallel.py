@@ -63,7 +63,14 @@ def _run(task: Task, queue) -> Outcome:
 
 
 def _compile(scene_paths: list[str], model: str) -> float:
-    """Run each scene for two output samples: compiles (or loads) every kernel shape it needs."""
+    """Run each scene for two output samples: compiles (or loads) every kernel shape it needs.
+
+    numba's disk cache has no lock between processes: two processes compiling new shapes of
+    the same function can overwrite each other's entries, and a later load then gets the wrong
+    code (seen as a shape error). So one process per model compiles, in turn, every shape its
+    scenes need, before that model's runs start; the models' kernels live in different files,
+    so the two compiles never share an entry. With a warm cache this costs about a second.
+    """
     _single_threaded_env()
     from dataclasses import replace
 
@@ -77,49 +84,30 @@ def _compile(scene_paths: list[str], model: str) -> float:
     return time.perf_counter() - t0
 
 
-def compile_first(scene_paths: list[str], models, jobs: int = 2, progress: bool = True) -> None:
-    """Compile each model's kernels for these scenes before runs go parallel.
-
-    numba's disk cache has no lock between processes: two processes compiling new shapes of
-    the same function can overwrite each other's entries, and a later load then gets the wrong
-    code (seen as a shape error). Here one process per model compiles, in turn, every shape its
-    scenes need; the models' kernels live in different files, so the two never share an entry.
-    Runs that follow only read the cache. With a warm cache this costs about a second.
-    """
-    bar = tqdm(total=len(models), desc="compiling the kernels (cached after the first time)",
-               disable=not progress, bar_format="{desc}: {n}/{total} models [{elapsed}]")
-    if jobs <= 1:
-        for m in models:
-            _compile(scene_paths, m)
-            bar.update()
-    else:
-        ctx = mp.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=min(jobs, len(models)), mp_context=ctx) as pool:
-            for f in [pool.submit(_compile, list(scene_paths), m) for m in models]:
-                f.result()
-                bar.update()
-    bar.close()
-
-
 def cost(task: Task, scene) -> float:
     """Rough wall seconds of a run (2-core machine, measured), to start the longest first."""
     plastic = any(b.material == "elastic-plastic" for b in scene.beams)
     c = _COST[task.model] * scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
-    if task.model == "fem":
+    if task.model == "fem":                 # relative to 20 elements per beam and dt = 1e-4 s
         fem = scene.fem
-        if fem.get("resolution") == "reference":
-            c *= 8.0                    # twice the elements, an eighth of the step
+        reference = fem.get("resolution") == "reference"
+        c *= fem.get("elements_per_beam", 40 if reference else 20) / 20
+        c *= 1e-4 / fem.get("dt", 1.25e-5 if reference else 1e-4)
     return c
+
+
+COMPILE_COST = {"fem": 50.0, "modal": 90.0}      # cold compiles, s, measured
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
               progress: bool = True, after=None) -> tuple[list[Outcome], list]:
     """Run every task; returns (outcomes in the order of ``tasks``, the follow-ups' values).
 
-    Each task writes its own result file. ``after(outcome)``, called in this process as each
-    task finishes, may return ``(function, args, cost)``: a follow-up (say, a report page once
-    its scene's runs are in) that the same workers run while the other tasks go on; a
-    picklable module-level function.
+    Each task writes its own result file. With several processes, each model's kernels are
+    compiled first (``_compile``), and a model's runs start as soon as its compile is done.
+    ``after(outcome)``, called in this process as each task finishes, may return
+    ``(function, args, cost)``: a follow-up (say, a report page once its scene's runs are in)
+    that the same workers run while the other tasks go on; a picklable module-level function.
     """
     for t in tasks:
         Path(t.out).parent.mkdir(parents=True, exist_ok=True)
@@ -147,17 +135,28 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     with ctx.Manager() as manager:
         queue = manager.Queue()
         with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            futures = {pool.submit(_run, tasks[i], queue): i for i in order}
+            models = sorted({t.model for t in tasks}, key=lambda m: -COMPILE_COST.get(m, 0.0))
+            compiles = {pool.submit(_compile, sorted({t.scene_path for t in tasks if t.model == m}), m): m
+                        for m in models}
+            futures = {}
             followers = {}
             reached = {}                           # task -> estimated work done
             limit = dict(zip(tasks, durations))
-            pending = set(futures)
+            pending = set(compiles)
             while pending:
                 while not queue.empty():
                     task, t = queue.get_nowait()
                     reached[task] = min(t, limit[task]) * weight[task]
                 for f in [f for f in pending if f.done()]:
                     pending.discard(f)
+                    if f in compiles:
+                        f.result()                 # a compile that fails is a bug: let it show
+                        for i in order:
+                            if tasks[i].model == compiles[f]:
+                                g = pool.submit(_run, tasks[i], queue)
+                                futures[g] = i
+                                pending.add(g)
+                        continue
                     if f in followers:
                         extras.append(f.result())
                         reached[f] = followers[f]

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from . import compare, figures, html, metrics
-from .parallel import Task, compile_first, cost, run_tasks
+from .parallel import Task, cost, run_tasks
 from .results import read_result
 from .scene import Scene, load_scene
 
@@ -64,8 +64,6 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True) 
             return write_scene_page, (outcome.task.scene_path, str(out), runs), PAGE_COST
         return None
 
-    if jobs > 1:
-        compile_first([str(s.path) for s in scenes], MODELS, jobs=jobs, progress=progress)
     run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
     pages = [_scene_summary(s, data, done[str(s.path)]) for s in scenes]
     claims = paper_claims([p for p in pages if p.comparison is not None])

@@ -22,7 +22,8 @@ THRESHOLDS = """
 
 def scene_with_thresholds(tmp_path):
     path = short_scene(tmp_path, "paper_double_epp")
-    text = path.read_text().replace('resolution = "reference"', 'resolution = "default"')
+    text = path.read_text().replace("elements_per_beam = 40\ndt = 2.5e-5", 'resolution = "default"')
+    assert 'resolution = "default"' in text
     path.write_text(text + THRESHOLDS)
     return path
 
