@@ -15,6 +15,7 @@ from .to_fem import fem_options, run_fem
 from .to_modal import run_modal
 
 MODELS = ("modal", "fem")
+XDMF_FRAME_INTERVAL = 0.01        # s
 RUNNERS = {"modal": run_modal, "fem": run_fem}
 
 
@@ -59,5 +60,7 @@ def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_prog
                         snapshots=shapes)
     if model == "fem" and getattr(result, "snapshots", None):
         from fem_reference import write_xdmf
-        write_xdmf(result, path.parent, path.stem + ".mesh")     # its own .h5 beside the result file
+        # frames 10 ms apart are plenty to watch in ParaView and cost a tenth of writing every sample
+        stride = max(1, round(XDMF_FRAME_INTERVAL / scene.output_interval))
+        write_xdmf(result, path.parent, path.stem + ".mesh", stride=stride)   # its own .h5 beside the result
     return path, result

@@ -23,10 +23,11 @@ def _inside(folder):
         os.chdir(old)
 
 
-def write_xdmf(result, folder, stem):
+def write_xdmf(result, folder, stem, stride: int = 1):
     """Writes folder/stem.xdmf (+ stem.h5): one line mesh of all beams' nodes, point data
     'beam', cell data per element: max |eps_p| over its sections, and the plastic strain
-    of the outermost bottom and top fibres averaged over the element's sections."""
+    of the outermost bottom and top fibres averaged over the element's sections.
+    ``stride`` keeps every stride-th snapshot (and the last)."""
     snaps = result.snapshots
     if not snaps or len(snaps["t"]) == 0:
         raise ValueError("the result holds no snapshots (FEOptions.keep_snapshots=False?)")
@@ -41,7 +42,9 @@ def write_xdmf(result, folder, stem):
     with _inside(folder):
         with meshio.xdmf.TimeSeriesWriter(f"{stem}.xdmf") as writer:
             writer.write_points_cells(p0, [("line", cells)])
-            for i, t in enumerate(snaps["t"]):
+            frames = sorted(set(range(0, len(snaps["t"]), max(1, int(stride)))) | {len(snaps["t"]) - 1})
+            for i in frames:
+                t = snaps["t"][i]
                 disp = np.zeros((nb * nn, 3))
                 disp[:, :2] = points_t[i].reshape(-1, 2) - points_t[0].reshape(-1, 2)
                 writer.write_data(float(t),
