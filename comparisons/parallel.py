@@ -140,6 +140,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
                         for m in models}
             futures = {}
             followers = {}
+            bar.set_postfix_str("compiling the models' kernels (cached after the first run)")
             reached = {}                           # task -> estimated work done
             limit = dict(zip(tasks, durations))
             pending = set(compiles)
@@ -151,6 +152,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
                     pending.discard(f)
                     if f in compiles:
                         f.result()                 # a compile that fails is a bug: let it show
+                        bar.set_postfix_str(f"{compiles[f]} kernels ready", refresh=False)
                         for i in order:
                             if tasks[i].model == compiles[f]:
                                 g = pool.submit(_run, tasks[i], queue)
@@ -165,7 +167,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
                     outcomes[i] = f.result()
                     reached[tasks[i]] = costs[i]
                     finished = sum(o is not None for o in outcomes)
-                    bar.set_postfix_str(f", {finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
+                    bar.set_postfix_str(f"{finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
                                         refresh=False)
                     follow = after(outcomes[i]) if after else None
                     if follow:
