@@ -55,6 +55,25 @@ D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
 
 
 @njit(cache=True)
+def _step_towards(t, h, t_stop, h_max):
+    """The step to try from t, and whether it ends the chunk (stretched by up to 1% to land on t_stop)."""
+    h = min(h, h_max)
+    last = t + 1.01 * h >= t_stop
+    return (t_stop - t if last else h), last
+
+
+@njit(cache=True)
+def _next_step_size(err, h, facold, rejected_before, beta, expo1, safe, facc1, facc2):
+    """After an accepted step: Hairer's PI (Gustafsson) controller; no growth right after a rejection.
+    Returns (h_next, facold for the next step)."""
+    fac = max(facc2, min(facc1, err ** expo1 / facold ** beta / safe))
+    h_next = h / fac
+    if rejected_before:
+        h_next = min(h_next, h)
+    return h_next, max(err, 1e-4)
+
+
+@njit(cache=True)
 def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
     """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
@@ -90,11 +109,7 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
     while t < t_stop:
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h, i_sample
-        if h > h_max:
-            h = h_max
-        last = t + 1.01 * h >= t_stop
-        if last:
-            h = t_stop - t
+        h, last = _step_towards(t, h, t_stop, h_max)
         if h <= 1e-14 * max(1.0, abs(t)):
             return STEP_TOO_SMALL, t, h, i_sample
         for i in range(n):
@@ -130,14 +145,8 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             reject = True
             stats[1] += 1
             continue
-        fac11 = err ** expo1
         if err <= 1.0:
-            fac = fac11 / facold**beta
-            fac = max(facc2, min(facc1, fac / safe))
-            hnew = h / fac
-            facold = max(err, 1e-4)
-            if reject:
-                hnew = min(hnew, h)
+            hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
             reject = False
             t_new = t_stop if last else t + h
             # dense output over [t, t + h], evaluated before the step's history is committed
@@ -165,7 +174,7 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             t = t_new
             h = hnew
         else:
-            h = h / min(facc1, fac11 / safe)
+            h = h / min(facc1, err ** expo1 / safe)
             reject = True
             stats[1] += 1
     return OK, t, h, i_sample
@@ -210,11 +219,7 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
     while t < t_stop:
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h, i_sample
-        if h > h_max:
-            h = h_max
-        last = t + 1.01 * h >= t_stop
-        if last:
-            h = t_stop - t
+        h, last = _step_towards(t, h, t_stop, h_max)
         if h <= 1e-14 * max(1.0, abs(t)):
             return STEP_TOO_SMALL, t, h, i_sample
         half = 0.5 * h
@@ -245,14 +250,8 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             reject = True
             stats[1] += 1
             continue
-        fac11 = err ** expo1
         if err <= 1.0:
-            fac = fac11 / facold**beta
-            fac = max(facc2, min(facc1, fac / safe))
-            hnew = h / fac
-            facold = max(err, 1e-4)
-            if reject:
-                hnew = min(hnew, h)
+            hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
             reject = False
             t_new = t_stop if last else t + h
             # cubic Hermite dense output from the values and slopes (k1, k5) at both ends, evaluated
@@ -276,7 +275,7 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             t = t_new
             h = hnew
         else:
-            h = h / min(facc1, fac11 / safe)
+            h = h / min(facc1, err ** expo1 / safe)
             reject = True
             stats[1] += 1
     return OK, t, h, i_sample
