@@ -23,6 +23,14 @@ def esc(text) -> str:
     return html.escape(str(text))
 
 
+class Raw(str):
+    """Markup that a table cell takes as it is, not as text to escape."""
+
+
+def link(href: str, text: str) -> Raw:
+    return Raw(f'<a href="{esc(href)}">{esc(text)}</a>')
+
+
 def image(png: bytes, alt: str, caption: str = "", width: int | None = None) -> str:
     src = "data:image/png;base64," + base64.b64encode(png).decode("ascii")
     w = f' width="{width}"' if width else ""
@@ -31,6 +39,8 @@ def image(png: bytes, alt: str, caption: str = "", width: int | None = None) -> 
 
 
 def number(x, digits: int = 4) -> str:
+    if isinstance(x, Raw):
+        return x
     if x is None:
         return "–"
     if isinstance(x, str):
@@ -57,7 +67,8 @@ def table(header: list[str], rows: list[list], row_classes: list[str] | None = N
         out.append(f"<tr{cls}>")
         for i, v in enumerate(row):
             td = '<td class="text">' if i < text_columns else "<td>"
-            out.append(td + (esc(v) if i < text_columns else number(v)) + "</td>")
+            text = v if isinstance(v, Raw) else esc(v) if i < text_columns else number(v)
+            out.append(td + text + "</td>")
         out.append("</tr>")
     out.append("</table>")
     return "".join(out)

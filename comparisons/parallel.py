@@ -16,8 +16,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-# relative cost per simulated second at the scenes' own options, measured: the order tasks start in
-_COST = {"fem": 1.5, "modal": 1.5}
+SECONDS_PER_SIMULATED_SECOND = 1.5     # one elastic beam: modal with the scenes' options, FE at 20 elements
 
 
 @dataclass(frozen=True)
@@ -87,7 +86,7 @@ def _compile(scene_paths: list[str], model: str) -> float:
 def cost(task: Task, scene) -> float:
     """Rough wall seconds of a run (2-core machine, measured), to start the longest first."""
     plastic = any(b.material == "elastic-plastic" for b in scene.beams)
-    c = _COST[task.model] * scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
+    c = SECONDS_PER_SIMULATED_SECOND * scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
     if task.model == "fem":                 # relative to 20 elements per beam and dt = 1e-4 s
         fem = scene.fem
         reference = fem.get("resolution") == "reference"

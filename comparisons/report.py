@@ -277,8 +277,8 @@ def paper_claims(pages: list[ScenePage]) -> list[dict]:
         for q in ("w_mid_1", "M_mid_1"):
             per = {}
             for m in ("modal", "fem"):
-                a = abs(_mean(getattr(ce, m), q))
-                b = abs(_mean(getattr(cp, m), q))
+                a = abs(metrics.time_mean(getattr(ce, m).t, getattr(ce, m).series[q]))
+                b = abs(metrics.time_mean(getattr(cp, m).t, getattr(cp, m).series[q]))
                 per[m] = (b > a, f"|mean| {a:.3g} → {b:.3g}")
             claims.append({"claim": f"{plastic}: |mean({q})| grows with plasticity", **per})
         per = {}
@@ -338,11 +338,6 @@ def growth_near(t, x, instants, window: float):
     return [float(dx[np.abs(mid - s) <= window].sum() / total) for s in instants]
 
 
-def _mean(result, q) -> float:
-    t, x = result.t, result.series[q]
-    return float(np.trapezoid(x, t) / (t[-1] - t[0]))
-
-
 # ---------------------------------------------------------------- index
 
 def index_findings(pages: list[ScenePage]) -> list[str]:
@@ -394,7 +389,7 @@ def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
     for p in pages:
         c = p.comparison
         if c is None:
-            rows.append([p.scene.title, "failed", None, None, None, p.problem])
+            rows.append([p.scene.title, "failed", None, None, None, html.link(p.file, p.problem)])
             classes.append("fail")
             continue
         worst = max((r for r in c.rows if r.get("max_rel") is not None and np.isfinite(r["max_rel"])),
@@ -402,12 +397,10 @@ def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
         verdict = ("no thresholds" if not p.scene.acceptance
                    else "thresholds met" if c.passed else f"{len(c.failures)} thresholds exceeded")
         rows.append([f'{p.scene.title}', verdict, worst["quantity"] if worst else None,
-                     worst["max_rel"] if worst else None, c.energy["modal"].relative, p.file])
+                     worst["max_rel"] if worst else None, c.energy["modal"].relative, html.link(p.file, p.file)])
         classes.append("" if not p.scene.acceptance else "pass" if c.passed else "fail")
     table = html.table(["scene", "acceptance", "worst quantity", "its max |err| / peak",
                         "modal energy residual (rel.)", "page"], rows, classes, text_columns=3)
-    for p in pages:       # the page column as links
-        table = table.replace(f"<td>{p.file}</td>", f'<td><a href="{p.file}">{p.file}</a></td>')
     parts.append(table)
     parts.append("<h2>Where the models part</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>'
                                                              for f in index_findings(pages)))

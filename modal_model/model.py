@@ -12,7 +12,7 @@ from .equations import rhs
 from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
 from .options import ModalOptions
 from .outputs import ENERGY_COLUMNS, beam_columns, commit, sample
-from .system import Clamp, Hinge, Pin, System
+from .system import Clamp, Hinge, System
 
 PROBE_LAYERS = 200          # midpoint layers of a probe section: the elastic moment is exact to 1/200^2
 
