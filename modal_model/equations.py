@@ -5,6 +5,9 @@ Quasi-static axial modes are algebraic: their inertia is dropped and their rows
 solved for the axial coordinates a by fixed-point passes with the axial stiffness
 as the Jacobian (its other parts are smaller by m theta'^2 / K_aa, about 1e-6),
 starting from the a of the last accepted step.
+
+``accelerations`` remembers the (t, y) it solved at, so that ``solve_state`` for an
+accepted step's commit reuses the step's last stage instead of solving again.
 """
 import numpy as np
 from numba import njit
@@ -15,7 +18,9 @@ from .linalg import cholesky_solve
 
 
 @njit(cache=True)
-def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q):
+def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, with_deformation_forces=True):
+    """M and Q of beam b; without deformation forces (elastic, plastic, end loads) Q holds only the
+    inertial and gravity terms, which is all the kinetic energy needs of it."""
     bm = d.beams[b]
     M[:, :] = 0.0
     Q[:] = 0.0
@@ -25,6 +30,8 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q):
         floating_frame.add_mass_and_forces(bm, d.gravity, theta, p, theta_dot, p_dot, M, Q)
         if d.level == stiffening.FIRST_ORDER:
             stiffening.add_first_order(bm, d.gravity, theta, p, theta_dot, M, Q)
+    if not with_deformation_forces:
+        return
     elasticity.add_force(bm, p, Q)
     if bm.plastic:
         plasticity.add_force(bm, p, hist.eps_p[b], Q)
@@ -96,11 +103,51 @@ def accelerations(d, t, y, hist, w):
 
 
 @njit(cache=True)
+def _remember(w, t, y, ok):
+    w.solved_t[0] = t if ok else np.nan
+    w.solved_y[:] = y
+
+
+@njit(cache=True)
+def _remembered(w, t, y):
+    if w.solved_t[0] != t:
+        return False
+    for i in range(y.shape[0]):
+        if w.solved_y[i] != y[i]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def forget_state(w):
+    """After the history changes: what accelerations solved no longer holds."""
+    w.solved_t[0] = np.nan
+
+
+@njit(cache=True)
+def solve_state(d, t, y, hist, w):
+    """w.qm, w.vm (quasi-static axial coordinates solved) and every beam's kinematics at (t, y)."""
+    nd = d.n_dyn
+    N = w.qm.shape[0]
+    known = _remembered(w, t, y)
+    if N == nd:
+        if not known:
+            w.qm[:] = y[:nd]
+            w.vm[:] = y[nd:2 * nd]
+            chain_kinematics(d, t, w.qm, w.vm, w)
+        return
+    if not known:
+        accelerations(d, t, y, hist, w)
+    chain_kinematics(d, t, w.qm, w.vm, w)     # accelerations moved the axial coordinates after its kinematics
+
+
+@njit(cache=True)
 def rhs(t, y, ctx, out):
     d, hist_array, work_array = ctx
     hist = hist_array[0]
     w = work_array[0]
     ok = accelerations(d, t, y, hist, w)
+    _remember(w, t, y, ok)
     nd = d.n_dyn
     for i in range(nd):
         out[i] = y[nd + i]

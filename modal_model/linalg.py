@@ -3,28 +3,34 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+# reassociation lets the dot products run on vector units; no assumption about NaN or infinity
+@njit(cache=True, fastmath={"reassoc", "contract", "nsz"})
 def cholesky_solve(A, b, L, x, n):
-    """Solve A[:n, :n] x = b[:n] for SPD A; L is scratch of A's shape. Returns False if A is not SPD."""
-    for i in range(n):
-        for j in range(i + 1):
+    """Solve A[:n, :n] x = b[:n] for SPD A; L is scratch of A's shape. Returns False if A is not SPD.
+
+    L's diagonal holds the reciprocals of the factor's, so that the solves multiply instead of divide.
+    """
+    for j in range(n):
+        s = A[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        if not (s > 0.0 and s < np.inf):
+            return False
+        r = 1.0 / np.sqrt(s)
+        L[j, j] = r
+        for i in range(j + 1, n):
             s = A[i, j]
             for k in range(j):
                 s -= L[i, k] * L[j, k]
-            if i == j:
-                if s <= 0.0 or not np.isfinite(s):
-                    return False
-                L[i, i] = np.sqrt(s)
-            else:
-                L[i, j] = s / L[j, j]
+            L[i, j] = s * r
     for i in range(n):
         s = b[i]
         for k in range(i):
             s -= L[i, k] * x[k]
-        x[i] = s / L[i, i]
+        x[i] = s * L[i, i]
     for i in range(n - 1, -1, -1):
         s = x[i]
         for k in range(i + 1, n):
             s -= L[k, i] * x[k]
-        x[i] = s / L[i, i]
+        x[i] = s * L[i, i]
     return True

@@ -31,7 +31,7 @@ def beam_dtype(n, nq, n1, n2, P, nl):
     fields += [(k, i8) for k in ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
                                  "n_probes", "n_layers")]
     fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,))]
-    fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N", f8, (n, n, n))]
+    fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N_sym", f8, (n, n, n))]
     fields += [("xq", f8, (nq,)), ("wq_mu", f8, (nq,)), ("phi1q", f8, (nq, n)), ("phi2q", f8, (nq, n)),
                ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n1, n)), ("cell_ddphi2", f8, (n1, n)),
                ("cell_y", f8, (n2,)), ("probe_x", f8, (P,))]
@@ -50,7 +50,8 @@ def work_dtype(nb, n, N, n_alg, n2, nl):
     shapes = dict(theta=(nb,), theta_dot=(nb,), r0=(nb, 2), p=(nb, n), p_dot=(nb, n), T=(nb, nf, N), tau=(nb, nf),
                   gam=(nb, nf), rho=(2,), rho_p=(2, n), point=(2,), point_p=(2, n), Mi=(nf, nf), Qi=(nf,),
                   MT=(nf, N), Mred=(N, N), Qred=(N,), L=(N, N), acc=(N,), qm=(N,), vm=(N,), residual=(max(n_alg, 1),),
-                  scratch=(8, n), eps_buf=(max(n2, 1),), probe_buf=(nl + 2,), vi=(nf,))
+                  scratch=(8, n), eps_buf=(max(n2, 1),), probe_buf=(nl + 2,), vi=(nf,),
+                  solved_t=(1,), solved_y=(2 * (N - n_alg),))
     return np.dtype([(k, f8, v) for k, v in shapes.items()], align=True)
 
 
@@ -129,8 +130,9 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         rec["n_quad"] = nq if level == stiffening.FULL else 0
         rec["n1"], rec["n2"] = (n1, n2) if plastic[b] else (0, 0)
         rec["n_probes"], rec["n_layers"] = P, nl
-        for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "N"):
+        for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip"):
             rec[k] = getattr(inv, k)
+        rec["N_sym"] = inv.N + inv.N.transpose(1, 0, 2)
         phi1, _, phi2, dphi2, _ = sh(np.array([0.0, l]))
         rec["phi1_root"], rec["phi1_tip"] = phi1
         rec["phi2_root"], rec["phi2_tip"] = phi2
@@ -173,7 +175,10 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
                      gravity=np.asarray(system.gravity, float), Kaa_inv=np.linalg.inv(Kaa) if n_alg else np.zeros((1, 1)),
                      level=level, n_dyn=lay.n_dyn, n_modes=n, n_loads=len(system.loads),
                      quasi_static_passes=opts.quasi_static_iterations)
-    work = np.zeros(1, work_dtype(nb, n, lay.n_min, n_alg, n2, nl))
+    # two work records: the right-hand side and commit use the first, output samples the second, so a
+    # sample taken between a step's last stage and its commit leaves that stage's state for commit
+    work = np.zeros(2, work_dtype(nb, n, lay.n_min, n_alg, n2, nl))
+    work["solved_t"] = np.nan
     hist = np.zeros(1, history_dtype(nb, n1, n2, P, nl, n_alg))
     return data, hist, work, lay, shapes_of
 

@@ -7,8 +7,7 @@ import numpy as np
 from numba import njit
 
 from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
-from .equations import accelerations, beam_mass_and_forces
-from .joints import chain_kinematics
+from .equations import beam_mass_and_forces, forget_state, solve_state
 from .stiffening import foreshortened_point
 
 ENERGY_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
@@ -19,19 +18,12 @@ def beam_columns(n_probes: int) -> int:
 
 
 @njit(cache=True)
-def _state(d, t, y, hist, w):
-    """Solve for the full state (incl. quasi-static axial coordinates) and refresh the kinematics at it."""
-    accelerations(d, t, y, hist, w)
-    chain_kinematics(d, t, w.qm, w.vm, w)
-
-
-@njit(cache=True)
 def commit(t, y, ctx):
     """An accepted step: plastic history and its work become the new starting point."""
     d, hist_array, work_array = ctx
     hist = hist_array[0]
     w = work_array[0]
-    _state(d, t, y, hist, w)
+    solve_state(d, t, y, hist, w)          # usually the step's last stage, already solved
     for b in range(d.order.shape[0]):
         bm = d.beams[b]
         if bm.plastic:
@@ -42,14 +34,15 @@ def commit(t, y, ctx):
     nd = d.n_dyn
     N = w.qm.shape[0]
     hist.a_committed[:N - nd] = w.qm[nd:]
+    forget_state(w)
 
 
 @njit(cache=True)
 def sample(t, y, ctx, row):
     d, hist_array, work_array = ctx
     hist = hist_array[0]
-    w = work_array[0]
-    _state(d, t, y, hist, w)
+    w = work_array[1]
+    solve_state(d, t, y, hist, w)
     nb = d.order.shape[0]
     rho, rho_p = w.rho, w.rho_p
     rho_r = w.point
@@ -91,7 +84,7 @@ def sample(t, y, ctx, row):
                 row[col + 2] = 0.0
                 row[col + 3] = 0.0
             col += 4
-        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, w.Mi, w.Qi)
+        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, w.Mi, w.Qi, False)
         nf = w.Mi.shape[0]
         for i in range(nf):
             vi = w.tau[b, i]

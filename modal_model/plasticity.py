@@ -7,18 +7,23 @@ commits (``commit``), so a rejected or intermediate Runge-Kutta stage leaves no 
 
 Probe fibres sit exactly at chosen points (a section of layers at each probe x, plus
 the two surfaces); they run the same law but add no force.
+
+The cell and layer sums are compiled with reassociation allowed (no assumption about
+NaN or infinity): that lets them run on vector units, at a change of a unit in the last
+place; the return map is branch-free for the same reason.
 """
-import numpy as np
+import math
+
 from numba import njit
 
+SUMS = {"reassoc", "contract", "nsz"}
 
-@njit(cache=True)
+
+@njit(cache=True, inline="always")
 def return_map(eps, eps_p, E, sigma_y, H):
     xi = E * (eps - eps_p) - H * eps_p
-    excess = abs(xi) - sigma_y
-    if excess <= 0.0:
-        return eps_p
-    return eps_p + np.sign(xi) * excess / (E + H)
+    excess = max(abs(xi) - sigma_y, 0.0)
+    return eps_p + math.copysign(excess, xi) / (E + H)
 
 
 @njit(cache=True)
@@ -27,7 +32,7 @@ def plastic_work(eps_p_old, eps_p_new, sigma_y, H):
     return sigma_y * abs(eps_p_new - eps_p_old) + 0.5 * H * (eps_p_new**2 - eps_p_old**2)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SUMS)
 def cell_strains(bm, p, i, out):
     """Strain of the n2 cells of column i: eps = phi1'(x_i) p - y_j phi2''(x_i) p."""
     axial = 0.0
@@ -39,7 +44,7 @@ def cell_strains(bm, p, i, out):
         out[j] = axial - bm.cell_y[j] * curvature
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SUMS)
 def add_force(bm, p, eps_p_committed, Q):
     """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map."""
     E, sy, H = bm.E, bm.sigma_y, bm.hardening
@@ -54,8 +59,9 @@ def add_force(bm, p, eps_p_committed, Q):
             curvature += B2[i, k] * p[k]
         s0 = 0.0
         s1 = 0.0
+        committed = eps_p_committed[i]
         for j in range(bm.n2):
-            ep = return_map(axial - y[j] * curvature, eps_p_committed[i, j], E, sy, H)
+            ep = return_map(axial - y[j] * curvature, committed[j], E, sy, H)
             s0 += ep
             s1 += y[j] * ep
         if s0 != 0.0 or s1 != 0.0:
@@ -63,7 +69,7 @@ def add_force(bm, p, eps_p_committed, Q):
                 Q[3 + k] += w * (B1[i, k] * s0 - B2[i, k] * s1)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SUMS)
 def grid_state(bm, p, eps_p_committed, eps_buf, commit):
     """Trial (or, with commit, committed) grid: returns (plastic work increment, p.f_p, 1/2 E eps_p^2 dV sum)."""
     E, sy, H = bm.E, bm.sigma_y, bm.hardening
@@ -84,7 +90,7 @@ def grid_state(bm, p, eps_p_committed, eps_buf, commit):
     return work, p_fp, stored
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=SUMS)
 def probe_section(bm, k, p, probe_committed, commit, out_eps_p):
     """Moment M = b int sigma y dy at probe k; out_eps_p receives each probe fibre's plastic strain."""
     E, sy, H = bm.E, bm.sigma_y, bm.hardening

@@ -34,15 +34,15 @@ def add_first_order(bm, g, theta, p, theta_dot, M, Q):
         M[3 + k, 0] -= c * pC
         M[3 + k, 1] -= s * pC
         Q[3 + k] -= w2 * Dp + f1 * pC
-    N = bm.N
+    N_sym = bm.N_sym                       # N_ikj + N_kij, symmetric in i, k
     for i in range(n):
-        for k in range(n):
+        for k in range(i, n):
             s_ik = 0.0
-            s_ki = 0.0
             for j in range(n):
-                s_ik += N[i, k, j] * p[j]
-                s_ki += N[k, i, j] * p[j]
-            M[3 + i, 3 + k] -= s_ik + s_ki
+                s_ik += N_sym[i, k, j] * p[j]
+            M[3 + i, 3 + k] -= s_ik
+            if k != i:
+                M[3 + k, 3 + i] -= s_ik
 
 
 @njit(cache=True)
