@@ -1,34 +1,63 @@
-"""Wall seconds per simulated second of the paper's scenes: a benchmark that prints figures, not a test."""
+"""Wall seconds per simulated second of the paper's scenes: a benchmark that prints figures, not a test.
+
+Each row also says what its speed costs in accuracy: the largest error of any compared
+quantity (MODEL.md section 4: angles, rates, midspan deflection and moment, probe plastic
+strain), relative to that quantity's peak, against the scene run with its own options.
+"""
 from __future__ import annotations
 
 import json
 import time
+from dataclasses import replace
 from pathlib import Path
+
+import numpy as np
 
 from .scene import load_scene
 from .to_modal import run_modal
 
 PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
-CHEAPEST_MODAL = {"axial": "quasi-static", "rtol": 1e-6, "atol": 1e-8}
+# quasi-static axial modes, so nothing stiff is integrated, and tolerances on the slow motion that keep
+# the single pendulums and the elastic double within 3e-3 of peak of their scene's run
+CHEAPEST_MODAL = {"axial": "quasi-static", "rtol": 1e-6, "atol": 1e-9, "velocity_atol": "mode-frequency"}
 # RK4 is cheaper where dynamic axial modes hold the step at the stability limit, DOPRI5 where accuracy does
 MODAL_INTEGRATORS = ("dopri5", "rk4")
+COMPARED_PREFIXES = ("theta_", "omega_", "w_", "M_", "eps_p_")
 
 
 def scenes_dir() -> Path:
     return Path(__file__).resolve().parent.parent / "scenes"
 
 
-def bench_modal(scene_names=PAPER_SCENES, duration=None, repeat=1, integrators=MODAL_INTEGRATORS) -> list[dict]:
+def largest_relative_error(result, reference) -> tuple[float, str]:
+    """max |x - x_ref| / max |x_ref| over the compared columns, and the column where it is largest."""
+    worst, where = 0.0, ""
+    for name, ref in reference.series.items():
+        if not name.startswith(COMPARED_PREFIXES):
+            continue
+        peak = np.abs(ref).max()
+        if peak == 0.0:
+            continue
+        err = np.abs(result.series[name] - ref).max() / peak
+        if err >= worst:
+            worst, where = float(err), name
+    return worst, where
+
+
+def bench_modal(scene_names=PAPER_SCENES, duration=None, repeat=3, integrators=MODAL_INTEGRATORS,
+                progress=print) -> list[dict]:
     """Each scene with its own options and with the cheapest ones, under each explicit integrator."""
-    from dataclasses import replace
     rows = []
     for name in scene_names:
         scene = load_scene(scenes_dir() / f"{name}.toml")
         if duration:
             scene = replace(scene, duration=duration)
+        reference = run_modal(scene)
         for label, options in (("paper options", {}), ("cheapest options", CHEAPEST_MODAL)):
             for integrator in integrators:
                 overrides = {**options, "integrator": integrator}
+                if integrator == "dopri5" and overrides.get("axial", scene.modal.get("axial", "dynamic")) == "dynamic":
+                    overrides["velocity_atol"] = "uniform"      # the combination ModalOptions refuses
                 warm = replace(scene, duration=min(scene.duration, 10 * scene.output_interval))
                 run_modal(warm, **overrides)                    # compile outside the timing
                 best = None
@@ -37,19 +66,24 @@ def bench_modal(scene_names=PAPER_SCENES, duration=None, repeat=1, integrators=M
                     res = run_modal(scene, **overrides)
                     wall = time.perf_counter() - t0
                     best = wall if best is None else min(best, wall)
+                error, where = largest_relative_error(res, reference)
                 rows.append({"scene": name, "options": label, "integrator": integrator, "overrides": overrides,
                              "simulated_s": scene.duration, "wall_s": best, "wall_per_simulated_s": best / scene.duration,
                              "steps": res.stats["steps"], "rejected_steps": res.stats["rejected_steps"],
-                             "rhs_evaluations": res.stats["rhs_evaluations"], "status": res.status})
+                             "rhs_evaluations": res.stats["rhs_evaluations"], "status": res.status,
+                             "error_vs_scene_options": error, "largest_error_in": where})
+                if progress:
+                    progress(f"{name}, {label}, {integrator}: {best / scene.duration:.3f} s per simulated s")
     return rows
 
 
 def print_table(rows) -> None:
-    print(f"{'scene':24s} {'options':18s} {'integrator':10s} {'wall/sim s':>11s} {'steps':>8s} {'rejected':>8s} "
-          f"{'rhs':>9s}")
+    print(f"{'scene':22s} {'options':17s} {'integrator':10s} {'wall/sim s':>10s} {'steps':>7s} {'rejected':>8s} "
+          f"{'rhs':>8s}  error vs scene's options")
     for r in rows:
-        print(f"{r['scene']:24s} {r['options']:18s} {r['integrator']:10s} {r['wall_per_simulated_s']:11.3f} "
-              f"{r['steps']:8d} {r['rejected_steps']:8d} {r['rhs_evaluations']:9d}")
+        print(f"{r['scene']:22s} {r['options']:17s} {r['integrator']:10s} {r['wall_per_simulated_s']:10.3f} "
+              f"{r['steps']:7d} {r['rejected_steps']:8d} {r['rhs_evaluations']:8d}  "
+              f"{r['error_vs_scene_options']:.1e} ({r['largest_error_in']})")
 
 
 def write_json(rows, path) -> None:

@@ -106,7 +106,7 @@ def parser() -> argparse.ArgumentParser:
     b.add_argument("--model", choices=MODELS, default="modal")
     b.add_argument("--json", help="where to write the figures (default results/bench_<model>.json)")
     b.add_argument("--duration", type=float, help="simulate this long instead of the scenes' duration")
-    b.add_argument("--repeat", type=int, default=1, help="best of this many runs")
+    b.add_argument("--repeat", type=int, default=3, help="best of this many runs (the machine may be shared)")
     b.set_defaults(func=_bench)
     c = sub.add_parser("compare", help="run both models on a scene (or read their results) and compare them; "
                                        "exits 1 when an acceptance threshold of the scene is exceeded")

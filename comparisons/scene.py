@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from modal_model.options import SPECS as MODAL_SPECS
-from modal_model.options import OptionError, validate_option
+from modal_model.options import ModalOptions, OptionError, validate_option
 
 
 class SceneError(ValueError):
@@ -289,6 +289,10 @@ def parse_scene(text: str, path="<scene>") -> Scene:
             checked[k] = validate_option(k, v)
         except OptionError as e:
             r.fail(f"modal.{k}", e.message)
+    try:
+        ModalOptions(**checked)                 # options that are each valid but not together
+    except OptionError as e:
+        r.fail(f"modal.{e.key}", e.message)
     fem = r.table(raw.get("fem", {}), "fem", set(raw.get("fem", {})))
     acceptance = _acceptance(r, raw.get("acceptance", {}), len(beams))
     report = r.table(raw.get("report", {}), "report", {"pictures_at"})

@@ -78,7 +78,8 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
     """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
 
-    stats: [accepted, rejected, rhs evaluations] accumulated in place.
+    atol: one absolute tolerance per component of y. stats: [accepted, rejected, rhs evaluations]
+    accumulated in place.
     """
     n = y.shape[0]
     k1 = np.empty(n)
@@ -134,7 +135,7 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
         steps += 1
         err = 0.0
         for i in range(n):
-            sk = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            sk = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
             e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sk
             err += e * e
         err = np.sqrt(err / n)
@@ -239,7 +240,7 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
         steps += 1
         err = 0.0
         for i in range(n):
-            sk = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+            sk = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
             e = h * RK4_ERROR_WEIGHT * (k4[i] - k5[i]) / sk
             err += e * e
         err = np.sqrt(err / n)

@@ -6,6 +6,7 @@ The modal vector is p = [axial modes, transverse modes]; phi1 (axial) and phi2
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -41,7 +42,7 @@ class ShapeFunctions:
     def foreshortening(self, x, points: int = 48):
         """H(x) = int_0^x phi2'^T phi2' dxi for every x, shape (len(x), n, n)."""
         x = np.atleast_1d(np.asarray(x, float))
-        g, w = np.polynomial.legendre.leggauss(points)
+        g, w = gauss_legendre(points)
         xi = 0.5 * (g[None, :] + 1.0) * x[:, None]                 # (len(x), points)
         wx = 0.5 * w[None, :] * x[:, None]
         _, _, _, d2, _ = self(xi.ravel())
@@ -69,8 +70,17 @@ class BeamInvariants:
     N: np.ndarray            # N[i, k, j] = int mu phi1_i H_kj: the foreshortening's share of M_pp
 
 
-def gauss_on_beam(length: float, points: int):
+@lru_cache(maxsize=None)
+def gauss_legendre(points: int):
+    """Nodes and weights on [-1, 1], computed once per count: numpy's eigenvalue route is most of a build."""
     g, w = np.polynomial.legendre.leggauss(points)
+    g.flags.writeable = False
+    w.flags.writeable = False
+    return g, w
+
+
+def gauss_on_beam(length: float, points: int):
+    g, w = gauss_legendre(points)
     return 0.5 * length * (g + 1.0), 0.5 * length * w
 
 

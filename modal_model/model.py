@@ -183,6 +183,19 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     return data, hist, work, lay, shapes_of
 
 
+def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
+    """atol for every component of y = [dynamic coordinates, their rates] (see the velocity_atol option)."""
+    atol = np.full(2 * lay.n_dyn, opts.atol)
+    if opts.velocity_atol == "mode-frequency":
+        for rec in data.beams:
+            modal_mass = np.diag(rec["W11"] + rec["W22"])
+            omega = np.sqrt(np.diag(rec["K"]) / modal_mass)
+            for m, k in enumerate(rec["p_index"]):
+                if k < lay.n_dyn:
+                    atol[lay.n_dyn + k] = opts.atol * omega[m]
+    return atol
+
+
 def initial_state(system: System, lay: Layout) -> np.ndarray:
     y = np.zeros(2 * lay.n_dyn)
     nb = len(system.beams)
@@ -281,6 +294,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     data, hist, work, lay, shapes_of = build(system, opts, probes)
     ctx = (data, hist, work)
     y = initial_state(system, lay)
+    atol = absolute_tolerances(opts, data, lay)
     n_samples = int(np.floor(duration / output_interval + 1e-9)) + 1
     t_samples = np.arange(n_samples) * output_interval
     ncol = beam_columns(len(probes)) * len(system.beams) + len(ENERGY_COLUMNS)
@@ -291,7 +305,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     commit(0.0, y, ctx)                       # the quasi-static axial state at rest
     stepper = None
     if opts.integrator == "radau":
-        stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, opts.atol, h_max)
+        stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, atol, h_max)
     explicit_advance = integrators.rk4_advance if opts.integrator == "rk4" else integrators.dopri5_advance
     wanted = sorted({float(ts) for ts in snapshot_times if 0.0 <= ts <= duration})
     stops = []
@@ -307,7 +321,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         if stepper is None:
             status, t, h, i_sample = explicit_advance(
                 ctx, t, y, h, t_stop, t_samples, i_sample, rows,
-                opts.rtol, opts.atol, h_max, 10**8, stats)
+                opts.rtol, atol, h_max, 10**8, stats)
         else:
             status, t, h, i_sample = stepper.advance(t_stop, y, t_samples, i_sample, rows, stats, 10**8)
         if progress is not None:

@@ -63,6 +63,12 @@ SPECS: dict[str, OptionSpec] = {
                        exclusive_minimum=True),
     "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
                        exclusive_minimum=True),
+    "velocity_atol": OptionSpec(
+        "uniform", "absolute tolerance of the modal velocities: atol itself, or atol times the mode's "
+        "natural frequency on a fixed frame, so that a velocity error counts as much as a displacement "
+        "error of the same energy (a stiff axial mode's vibration is then resolved to atol in amplitude, "
+        "not in velocity); angles and angular velocities always use atol",
+        ("uniform", "mode-frequency")),
     "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
                            minimum=0.0),
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
@@ -85,6 +91,7 @@ class ModalOptions:
     integrator: str = SPECS["integrator"].default
     rtol: float = SPECS["rtol"].default
     atol: float = SPECS["atol"].default
+    velocity_atol: str = SPECS["velocity_atol"].default
     max_step: float = SPECS["max_step"].default
     quadrature_points: int = SPECS["quadrature_points"].default
     quasi_static_iterations: int = SPECS["quasi_static_iterations"].default
@@ -92,6 +99,13 @@ class ModalOptions:
     def __post_init__(self):
         for f in fields(self):
             object.__setattr__(self, f.name, validate_option(f.name, getattr(self, f.name)))
+        if self.velocity_atol == "mode-frequency" and self.integrator == "dopri5" and self.axial == "dynamic":
+            # DOPRI5's stability region barely touches the imaginary axis (|R(1.5i)| = 1.003): held only by
+            # the error estimate, the looser velocity control lets unresolved axial vibration grow (on the
+            # paper's single elasto-plastic pendulum, 30 times the physical energy error within 2 s)
+            raise OptionError("velocity_atol", "'mode-frequency' with dynamic axial modes needs an integrator whose "
+                              "stability reaches along the imaginary axis: choose integrator 'rk4' or 'radau', "
+                              "or axial 'quasi-static' or 'rigid', or velocity_atol 'uniform'")
 
     @property
     def n_axial(self) -> int:

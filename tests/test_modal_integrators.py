@@ -58,3 +58,36 @@ def test_rk4_converges_with_fourth_order():
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     # the smallest error (~6e-10 rad) is far above DOPRI5's at rtol 1e-12, so the reference does not blur it
     assert orders == pytest.approx([4.0, 4.0], abs=0.2), f"errors {errors}, orders {orders}"
+
+
+def test_mode_frequency_velocity_tolerance_scales_by_the_analytic_frequencies():
+    """atol of each modal velocity = atol omega_k, omega_k of the frame held fixed: the fixed-free rod's
+    (2k - 1) pi / 2l sqrt(E / rho) and the simply supported beam's (k pi / l)^2 sqrt(E I / mu)."""
+    from modal_model.model import absolute_tolerances, build
+    beam = Beam(**PAPER)
+    options = ModalOptions(velocity_atol="mode-frequency", integrator="rk4", atol=1e-9)
+    data, _, _, layout, _ = build(System(beams=(beam,), joints=(Pin(0),)), options)
+    atol = absolute_tolerances(options, data, layout)
+    l, E = beam.length, beam.youngs_modulus
+    axial = [(2 * k - 1) * np.pi / (2 * l) * np.sqrt(E / beam.density) for k in (1, 2, 3)]
+    bending = [(k * np.pi / l) ** 2 * np.sqrt(E * beam.second_moment / beam.mass_per_length) for k in (1, 2, 3)]
+    n = layout.n_dyn                                   # y = [theta, p (3 axial, 3 bending), their rates]
+    assert atol[:n + 1] == pytest.approx(np.full(n + 1, 1e-9))
+    # the modes are those of MODEL.md; quadrature of their invariants is exact to round-off
+    assert atol[n + 1:] == pytest.approx(1e-9 * np.array(axial + bending), rel=1e-9)
+
+
+def test_mode_frequency_velocity_tolerance_keeps_an_elastic_plastic_run_accurate_in_fewer_steps():
+    """With RK4 (damped on the imaginary axis) the looser control of the stiff axial velocities
+    costs accuracy only at the level of atol in amplitude, and saves the steps that resolving
+    those velocities to atol in m/s took."""
+    scene = replace(load_scene(SCENES / "paper_double_epp.toml"), duration=0.4)
+    tight = run_modal(scene, velocity_atol="uniform", rtol=1e-9, atol=1e-10)
+    uniform = run_modal(scene, velocity_atol="uniform", atol=1e-9)
+    scaled = run_modal(scene, velocity_atol="mode-frequency", atol=1e-9)
+    assert scaled.stats["steps"] < 0.8 * uniform.stats["steps"], (scaled.stats["steps"], uniform.stats["steps"])
+    for column in ("theta_2", "w_mid_1", "w_mid_2", "M_mid_1", "M_mid_2", "eps_p_top_1", "eps_p_top_2"):
+        reference = tight.series[column]
+        error = np.abs(scaled.series[column] - reference).max() / np.abs(reference).max()
+        # measured over the full 2 s: 1.2e-4 of peak (the scene's comment); a uniform atol = 1e-8 gives 6e-5
+        assert error < 1e-3, f"{column}: {error:.1e} of peak"

@@ -24,6 +24,8 @@ def test_shipped_scenes_load():
     (lambda s: s.replace('axial = "dynamic"', 'axial = "wobbly"'), "modal.axial", "quasi-static"),
     (lambda s: s.replace('beam = "link"', 'beam = "missing"'), "joints[0].beam", "names no beam"),
     (lambda s: s.replace("duration = 2.0", ""), "scene.duration", "required"),
+    # each valid, not together: DOPRI5 would let unresolved axial vibration grow
+    (lambda s: s.replace('integrator = "rk4"', 'integrator = "dopri5"'), "modal.velocity_atol", "'rk4'"),
 ])
 def test_bad_input_names_file_key_and_fix(tmp_path, edit, key, words):
     path = tmp_path / "bad.toml"
