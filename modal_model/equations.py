@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
-from .joints import chain_kinematics
+from .joints import CLAMP, HINGE, chain_kinematics
 from .linalg import cholesky_solve
 
 
@@ -40,36 +40,62 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
 
 
 @njit(cache=True)
+def _selected_column(bm, i):
+    """Row i >= 2 of a beam's T is the unit row of this column of the reduced coordinates (-1: none)."""
+    if i == 2:
+        return -1 if bm.root_kind == CLAMP else bm.theta_index
+    return bm.p_index[i - 3]
+
+
+@njit(cache=True)
 def reduced_system(d, t, qm, vm, hist, w):
-    """M_red = sum T^T M T and Q_red = sum T^T (Q - M gamma) over the beams."""
+    """M_red = sum T^T M T and Q_red = sum T^T (Q - M gamma) over the beams.
+
+    T's rows are of two kinds: the frame angle's and the modal coordinates' select one column
+    each, and only a hinged beam's two origin rows are dense, over its ancestors' columns
+    (``dense_columns``); the sum is formed block by block, never multiplying by T's zeros.
+    """
     chain_kinematics(d, t, qm, vm, w)
-    N = qm.shape[0]
     nf = w.Mi.shape[0]
     w.Mred[:, :] = 0.0
     w.Qred[:] = 0.0
     Mi, Qi, MT = w.Mi, w.Qi, w.MT
     for b in range(d.order.shape[0]):
+        bm = d.beams[b]
         beam_mass_and_forces(d, b, t, w.theta[b], w.p[b], w.theta_dot[b], w.p_dot[b], hist, w, Mi, Qi)
-        T = w.T[b]
         for i in range(nf):
             s = 0.0
             for j in range(nf):
                 s += Mi[i, j] * w.gam[b, j]
             Qi[i] -= s
-        MT[:, :] = 0.0
-        for j in range(nf):
-            for c in range(N):
-                tjc = T[j, c]
-                if tjc != 0.0:
-                    for i in range(nf):
-                        MT[i, c] += Mi[i, j] * tjc
-        for i in range(nf):
-            for r in range(N):
-                tir = T[i, r]
-                if tir != 0.0:
-                    w.Qred[r] += tir * Qi[i]
-                    for c in range(N):
-                        w.Mred[r, c] += tir * MT[i, c]
+        for i in range(2, nf):
+            r = _selected_column(bm, i)
+            if r < 0:
+                continue
+            w.Qred[r] += Qi[i]
+            for j in range(2, nf):
+                c = _selected_column(bm, j)
+                if c >= 0:
+                    w.Mred[r, c] += Mi[i, j]
+        if bm.root_kind != HINGE:
+            continue
+        T = w.T[b]
+        nd = bm.n_dense
+        for i in range(nf):                   # MT = M [T_0; T_1] over the dense columns
+            for k in range(nd):
+                c = bm.dense_columns[k]
+                MT[i, k] = Mi[i, 0] * T[0, c] + Mi[i, 1] * T[1, c]
+        for k in range(nd):
+            c = bm.dense_columns[k]
+            w.Qred[c] += T[0, c] * Qi[0] + T[1, c] * Qi[1]
+            for i in range(2, nf):            # the origin rows against the selected ones, and M's symmetry
+                r = _selected_column(bm, i)
+                if r >= 0:
+                    w.Mred[r, c] += MT[i, k]
+                    w.Mred[c, r] += MT[i, k]
+            for k2 in range(nd):
+                c2 = bm.dense_columns[k2]
+                w.Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
 
 
 @njit(cache=True)

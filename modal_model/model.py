@@ -24,13 +24,13 @@ _VECTORS = ("Y1", "Y2", "Z11", "Z12", "phi1_tip", "phi2_tip", "dphi2_tip", "phi1
 _MATRICES = ("W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "H_root")
 
 
-def beam_dtype(n, nq, n1, n2, P, nl):
+def beam_dtype(n, nq, n1, n2, P, nl, N):
     """One record per beam: every constant the kernels read, so a kernel takes one beam, not sixty arrays."""
     f8, i8 = np.float64, np.int64
     fields = [(k, f8) for k in ("length", "m", "E1", "J11", "E", "EI", "sigma_y", "hardening", "cell_dV")]
     fields += [(k, i8) for k in ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
-                                 "n_probes", "n_layers")]
-    fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,))]
+                                 "n_probes", "n_layers", "n_dense")]
+    fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,)), ("dense_columns", i8, (N,))]
     fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N_sym", f8, (n, n, n))]
     fields += [("xq", f8, (nq,)), ("wq_mu", f8, (nq,)), ("phi1q", f8, (nq, n)), ("phi2q", f8, (nq, n)),
                ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n1, n)), ("cell_ddphi2", f8, (n1, n)),
@@ -115,7 +115,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     n1, n2 = opts.grid if opts.plasticity == "fibre-grid" else (1, 1)
     nq = opts.quadrature_points if level == stiffening.FULL else 1
     P, nl = len(probes), PROBE_LAYERS
-    beams = np.zeros(nb, beam_dtype(n, nq, n1, n2, P, nl))
+    beams = np.zeros(nb, beam_dtype(n, nq, n1, n2, P, nl, lay.n_min))
     shapes_of = []
     for b, bm in enumerate(system.beams):
         rec = beams[b]
@@ -162,6 +162,15 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
             rec["rot_kind"], rec["rot_params"] = j.rotation.code(), j.rotation.parameters()
         else:
             rec["root_kind"], rec["root_at"] = joints.PIN, j.at
+    for b in order:
+        # the columns where a hinged beam's origin rows of T can be non-zero: its ancestors' coordinates
+        rec = beams[b]
+        if rec["root_kind"] == joints.HINGE:
+            parent = beams[rec["parent"]]
+            own = list(parent["p_index"]) + ([int(parent["theta_index"])] if parent["theta_index"] >= 0 else [])
+            columns = sorted(set(parent["dense_columns"][:parent["n_dense"]]) | set(own))
+            rec["n_dense"] = len(columns)
+            rec["dense_columns"][:len(columns)] = columns
     loads = np.zeros(len(system.loads), LOAD_DTYPE)
     for i, ld in enumerate(system.loads):
         loads[i] = (ld.beam, int(ld.end == "tip"), ld.force, ld.moment, ld.ramp_time)

@@ -67,7 +67,8 @@ SPECS: dict[str, OptionSpec] = {
         "uniform", "absolute tolerance of the modal velocities: atol itself, or atol times the mode's "
         "natural frequency on a fixed frame, so that a velocity error counts as much as a displacement "
         "error of the same energy (a stiff axial mode's vibration is then resolved to atol in amplitude, "
-        "not in velocity); angles and angular velocities always use atol",
+        "not in velocity); angles and angular velocities always use atol. Not with DOPRI5 and dynamic axial "
+        "modes, whose unresolved vibration DOPRI5 would then let grow",
         ("uniform", "mode-frequency")),
     "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
                            minimum=0.0),
