@@ -39,7 +39,7 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
         loads.add_end_loads(bm, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _selected_column(bm, i):
     """Row i >= 2 of a beam's T is the unit row of this column of the reduced coordinates (-1: none)."""
     if i == 2:
