@@ -55,11 +55,11 @@ D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
 
 
 @njit(cache=True)
-def _step_towards(t, h, t_stop, h_max):
-    """The step to try from t, and whether it ends the chunk (stretched by up to 1% to land on t_stop)."""
+def _step_towards(t, h, t_end, h_max):
+    """The step to try from t, and whether it lands on t_end (stretched by up to 1% to do so)."""
     h = min(h, h_max)
-    last = t + 1.01 * h >= t_stop
-    return (t_stop - t if last else h), last
+    last = t + 1.01 * h >= t_end
+    return (t_end - t if last else h), last
 
 
 @njit(cache=True)
@@ -74,15 +74,18 @@ def _next_step_size(err, h, facold, rejected_before, beta, expo1, safe, facc1, f
 
 
 @njit(cache=True)
-def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+def dopri5_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
-    """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
+    """Step from t until the first accepted step that reaches t_pause (y updated in place); only
+    t_end is landed on exactly, so pausing (for progress) does not change the steps taken.
+    Returns (status, t, h, i_sample).
 
+    Carried from call to call: k1 = f(t, y) (first-same-as-last) and memory[0], the step-size
+    controller's last error ratio; ``start``: initialise both.
     atol: one absolute tolerance per component of y. stats: [accepted, rejected, rhs evaluations]
     accumulated in place.
     """
     n = y.shape[0]
-    k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
     k4 = np.empty(n)
@@ -99,18 +102,20 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
     ys = np.empty(n)
     beta, safe, facc1, facc2 = 0.04, 0.9, 5.0, 0.1
     expo1 = 0.2 - 0.75 * beta
-    facold = 1e-4
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
         sample(t_samples[i_sample], y, ctx, rows[i_sample])
         i_sample += 1
-    rhs(t, y, ctx, k1)
-    stats[2] += 1
+    if start:
+        rhs(t, y, ctx, k1)
+        stats[2] += 1
+        memory[0] = 1e-4
+    facold = memory[0]
     steps = 0
     reject = False
-    while t < t_stop:
+    while t < t_pause:
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h, i_sample
-        h, last = _step_towards(t, h, t_stop, h_max)
+        h, last = _step_towards(t, h, t_end, h_max)
         if h <= 1e-14 * max(1.0, abs(t)):
             return STEP_TOO_SMALL, t, h, i_sample
         for i in range(n):
@@ -148,8 +153,9 @@ def dopri5_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             continue
         if err <= 1.0:
             hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
+            memory[0] = facold
             reject = False
-            t_new = t_stop if last else t + h
+            t_new = t_end if last else t + h
             # dense output over [t, t + h], evaluated before the step's history is committed
             if i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
                 for i in range(n):
@@ -188,14 +194,10 @@ RK4_ERROR_WEIGHT = 1 / 6
 
 
 @njit(cache=True)
-def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+def rk4_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
                 rtol, atol, h_max, max_steps, stats):
-    """Integrate from t to t_stop (y updated in place). Returns (status, t, h, i_sample).
-
-    Same contract as ``dopri5_advance``. stats: [accepted, rejected, rhs evaluations].
-    """
+    """Same contract as ``dopri5_advance``."""
     n = y.shape[0]
-    k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
     k4 = np.empty(n)
@@ -209,18 +211,20 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
     # accuracy-limited steps (beta 0.1: 22 % more steps in the elastic-plastic scenes).
     beta, safe, facc1, facc2 = 0.08, 0.9, 5.0, 0.1
     expo1 = 0.25 - 0.75 * beta
-    facold = 1e-4
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
         sample(t_samples[i_sample], y, ctx, rows[i_sample])
         i_sample += 1
-    rhs(t, y, ctx, k1)
-    stats[2] += 1
+    if start:
+        rhs(t, y, ctx, k1)
+        stats[2] += 1
+        memory[0] = 1e-4
+    facold = memory[0]
     steps = 0
     reject = False
-    while t < t_stop:
+    while t < t_pause:
         if steps >= max_steps:
             return TOO_MANY_STEPS, t, h, i_sample
-        h, last = _step_towards(t, h, t_stop, h_max)
+        h, last = _step_towards(t, h, t_end, h_max)
         if h <= 1e-14 * max(1.0, abs(t)):
             return STEP_TOO_SMALL, t, h, i_sample
         half = 0.5 * h
@@ -253,8 +257,9 @@ def rk4_advance(ctx, t, y, h, t_stop, t_samples, i_sample, rows,
             continue
         if err <= 1.0:
             hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
+            memory[0] = facold
             reject = False
-            t_new = t_stop if last else t + h
+            t_new = t_end if last else t + h
             # cubic Hermite dense output from the values and slopes (k1, k5) at both ends, evaluated
             # before the step's history is committed; its error h^4 |y''''| / 384 is of the order
             # of the local error the controller allows

@@ -289,6 +289,17 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
     return positions, strains, stations
 
 
+def _without_round_off_twins(instants, duration):
+    """Sorted, with instants closer than 1e-9 of the duration merged into the later (a zero step otherwise)."""
+    kept = []
+    for ts in sorted(set(instants)):
+        if not kept or ts - kept[-1] > 1e-9 * duration:
+            kept.append(ts)
+        else:
+            kept[-1] = max(kept[-1], ts)
+    return kept
+
+
 def simulate(system: System, duration: float, output_interval: float, options: ModalOptions | None = None,
              probes=(0.5,), progress=None, chunks: int = 100, raise_on_failure: bool = False,
              snapshot_times=()) -> ModalResult:
@@ -317,22 +328,24 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, atol, h_max)
     explicit_advance = integrators.rk4_advance if opts.integrator == "rk4" else integrators.dopri5_advance
     wanted = sorted({float(ts) for ts in snapshot_times if 0.0 <= ts <= duration})
-    stops = []
-    for ts in sorted(set(duration * np.arange(1, chunks + 1) / chunks) | set(wanted)):
-        if not stops or ts - stops[-1] > 1e-9 * duration:     # round-off twins would make a zero step
-            stops.append(ts)
-        else:
-            stops[-1] = max(stops[-1], ts)
+    # the explicit drivers land exactly on the pictures' instants and the end; the progress pauses
+    # between them take the first step past them, so reporting progress does not change the steps
+    landings = _without_round_off_twins(wanted + [duration], duration)
+    pauses = _without_round_off_twins(list(duration * np.arange(1, chunks + 1) / chunks) + landings, duration)
+    k1, memory, start = np.empty_like(y), np.empty(1), True      # carried between the driver's calls
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
-    for t_stop in stops:
-        if t_stop <= t:
+    for t_pause in pauses:
+        if t_pause <= t:
             continue
+        t_end = min(tl for tl in landings if tl >= t_pause - 1e-9 * duration)
+        t_pause = min(t_pause, t_end)
         if stepper is None:
             status, t, h, i_sample = explicit_advance(
-                ctx, t, y, h, t_stop, t_samples, i_sample, rows,
+                ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
                 opts.rtol, atol, h_max, 10**8, stats)
+            start = False
         else:
-            status, t, h, i_sample = stepper.advance(t_stop, y, t_samples, i_sample, rows, stats, 10**8)
+            status, t, h, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, 10**8)
         if progress is not None:
             progress(t, duration)
         if status != integrators.OK:

@@ -41,6 +41,17 @@ def test_rk4_needs_far_fewer_right_hand_sides_with_dynamic_axial_modes(single_el
     assert rhs["rk4"] < 0.4 * rhs["dopri5"], rhs          # measured 0.25 at the paper's rtol 1e-7
 
 
+@pytest.mark.parametrize("integrator", ["rk4", "dopri5"])
+def test_progress_pauses_do_not_change_the_steps(single_elastic, integrator):
+    """Only the end and the pictures' instants are landed on; a progress pause takes the next step as it comes."""
+    from comparisons.to_modal import modal_options, modal_system
+    system, options = modal_system(single_elastic), modal_options(single_elastic, integrator=integrator)
+    runs = [simulate(system, 0.1, 1e-3, options, chunks=chunks) for chunks in (1, 100)]
+    assert runs[0].stats["steps"] == runs[1].stats["steps"]
+    for column in ("theta_1", "w_mid_1", "M_mid_1", "E_total"):
+        assert np.array_equal(runs[0].series[column], runs[1].series[column]), column
+
+
 def test_rk4_converges_with_fourth_order():
     """A smooth problem (rigid axial, one bending mode) with the step fixed by max_step: error ~ h^4."""
     system = System(beams=(Beam(**PAPER),), joints=(Pin(0),))
@@ -50,7 +61,7 @@ def test_rk4_converges_with_fourth_order():
                          ModalOptions(**options, integrator="dopri5", rtol=1e-12, atol=1e-14))
     errors = []
     for step in (2e-3, 1e-3, 5e-4):
-        # tolerances this loose never reject, so every step is max_step (the 100 chunks of 2 ms end on step ends)
+        # tolerances this loose never reject, so every step is max_step (0.2 s is a whole number of them)
         res = simulate(system, duration, output_interval,
                        ModalOptions(**options, integrator="rk4", rtol=1.0, atol=1.0, max_step=step))
         assert res.stats["rejected_steps"] == 0
