@@ -19,9 +19,12 @@ state, before the step that contains it is committed).
   (DOPRI5's polynomial is weakly unstable there, |R(1.5i)| = 1.003). RK4 damps the
   unresolved axial vibration (|R(2.5i)| = 0.51): numerical dissipation, not physics.
   Where the axial vibration is driven instead (yield events keep exciting it in the
-  elastic-plastic scenes) it must be resolved to atol, and there the lower order costs
-  as many right-hand sides as DOPRI5 saves; with quasi-static axial modes nothing is
-  stability-limited and DOPRI5 is the cheaper of the two.
+  elastic-plastic scenes) it must be resolved to atol: in m/s with a uniform atol,
+  which costs RK4 as many right-hand sides as it saves, or in amplitude with
+  ``velocity_atol = "mode-frequency"``, which brings the step back to the stability
+  limit (DOPRI5 may not take that option with dynamic axial modes: on its weakly
+  unstable stretch of the axis the vibration would grow). With quasi-static axial
+  modes nothing is stability-limited and DOPRI5 is the cheaper of the two.
 - ``RadauStepper``: scipy's implicit Radau IIA (order 5), for stiff settings such as
   dynamic axial modes with large tolerances; one Python call per step, so it takes
   the three functions as arguments.
