@@ -63,11 +63,8 @@ def reduced_system(d, t, qm, vm, hist, w):
     for b in range(d.order.shape[0]):
         bm = d.beams[b]
         beam_mass_and_forces(d, b, t, w.theta[b], w.p[b], w.theta_dot[b], w.p_dot[b], hist, w, Mi, Qi)
-        for i in range(nf):
-            s = 0.0
-            for j in range(nf):
-                s += Mi[i, j] * w.gam[b, j]
-            Qi[i] -= s
+        for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
+            Qi[i] -= Mi[i, 0] * w.gam[b, 0] + Mi[i, 1] * w.gam[b, 1] + Mi[i, 2] * w.gam[b, 2]
         for i in range(2, nf):
             r = _selected_column(bm, i)
             if r < 0:

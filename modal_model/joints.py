@@ -46,7 +46,7 @@ def chain_kinematics(d, t, qm, vm, w):
     for idx in range(d.order.shape[0]):
         b = d.order[idx]
         bm = d.beams[b]
-        w.T[b, :, :] = 0.0
+        # T's pattern is fixed by the joints: entries outside it keep a fresh work record's zeros
         w.tau[b, :] = 0.0
         w.gam[b, :] = 0.0
         if bm.root_kind == CLAMP:
@@ -81,16 +81,18 @@ def chain_kinematics(d, t, qm, vm, w):
             rv0 += rho_p[0, m] * vj[m]
             rv1 += rho_p[1, m] * vj[m]
         thdj = w.theta_dot[j]
-        for col in range(w.T.shape[2]):
-            tx = w.T[j, 0, col] - ay * w.T[j, 2, col]
-            ty = w.T[j, 1, col] + ax * w.T[j, 2, col]
-            for m in range(n):
-                tjm = w.T[j, 3 + m, col]
-                if tjm != 0.0:
-                    tx += (c * rho_p[0, m] - s * rho_p[1, m]) * tjm
-                    ty += (s * rho_p[0, m] + c * rho_p[1, m]) * tjm
-            w.T[b, 0, col] = tx
-            w.T[b, 1, col] = ty
+        # d r0 / d qm = the parent's origin rows + d(A rho) / d theta_parent + A d rho / d p_parent
+        for k in range(pm.n_dense):
+            col = pm.dense_columns[k]
+            w.T[b, 0, col] = w.T[j, 0, col]
+            w.T[b, 1, col] = w.T[j, 1, col]
+        if pm.root_kind != CLAMP:
+            w.T[b, 0, pm.theta_index] = -ay
+            w.T[b, 1, pm.theta_index] = ax
+        for m in range(n):
+            col = pm.p_index[m]
+            w.T[b, 0, col] = c * rho_p[0, m] - s * rho_p[1, m]
+            w.T[b, 1, col] = s * rho_p[0, m] + c * rho_p[1, m]
         w.tau[b, 0] = w.tau[j, 0] - ay * w.tau[j, 2]
         w.tau[b, 1] = w.tau[j, 1] + ax * w.tau[j, 2]
         # -theta'^2 A rho + 2 theta' A I~ rho_p p' + A [-p'^T H p' ; 0]
