@@ -34,7 +34,7 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
         return
     elasticity.add_force(bm, p, Q)
     if bm.plastic:
-        plasticity.add_force(bm, p, hist.eps_p[b], Q)
+        plasticity.add_force(bm, p, hist.eps_p[b], Q, w.cell_buf)
     if d.n_loads > 0:
         loads.add_end_loads(bm, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
 

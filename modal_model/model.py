@@ -33,7 +33,7 @@ def beam_dtype(n, nq, n1, n2, P, nl, N):
     fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,)), ("dense_columns", i8, (N,))]
     fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N_sym", f8, (n, n, n))]
     fields += [("xq", f8, (nq,)), ("wq_mu", f8, (nq,)), ("phi1q", f8, (nq, n)), ("phi2q", f8, (nq, n)),
-               ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n1, n)), ("cell_ddphi2", f8, (n1, n)),
+               ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n, n1)), ("cell_ddphi2", f8, (n, n1)),
                ("cell_y", f8, (n2,)), ("probe_x", f8, (P,))]
     fields += [(k, f8, (P, n)) for k in ("probe_phi1", "probe_phi2", "probe_dphi1", "probe_ddphi2")]
     fields += [("probe_H", f8, (P, n, n)), ("probe_y", f8, (nl + 2,)), ("probe_layer_w", f8, (nl,))]
@@ -44,20 +44,21 @@ LOAD_DTYPE = np.dtype([("beam", np.int64), ("at_tip", np.int64), ("force", np.fl
                        ("moment", np.float64), ("ramp", np.float64)], align=True)
 
 
-def work_dtype(nb, n, N, n_alg, n2, nl):
+def work_dtype(nb, n, N, n_alg, n1, nl):
     nf = 3 + n
     f8 = np.float64
     shapes = dict(theta=(nb,), theta_dot=(nb,), r0=(nb, 2), p=(nb, n), p_dot=(nb, n), T=(nb, nf, N), tau=(nb, nf),
                   gam=(nb, nf), rho=(2,), rho_p=(2, n), point=(2,), point_p=(2, n), Mi=(nf, nf), Qi=(nf,),
                   MT=(nf, N), Mred=(N, N), Qred=(N,), L=(N, N), acc=(N,), qm=(N,), vm=(N,), residual=(max(n_alg, 1),),
-                  scratch=(8, n), eps_buf=(max(n2, 1),), probe_buf=(nl + 2,), vi=(nf,),
+                  scratch=(8, n), cell_buf=(4, max(n1, 1)), probe_buf=(nl + 2,), vi=(nf,),
                   solved_t=(1,), solved_y=(2 * (N - n_alg),))
     return np.dtype([(k, f8, v) for k, v in shapes.items()], align=True)
 
 
 def history_dtype(nb, n1, n2, P, nl, n_alg):
     f8 = np.float64
-    return np.dtype([("eps_p", f8, (nb, n1, n2)), ("probe_eps_p", f8, (nb, P, nl + 2)), ("plastic_work", f8, (1,)),
+    # a beam's grid as [layer, column]: see plasticity.add_force
+    return np.dtype([("eps_p", f8, (nb, n2, n1)), ("probe_eps_p", f8, (nb, P, nl + 2)), ("plastic_work", f8, (1,)),
                      ("a_committed", f8, (max(n_alg, 1),))], align=True)
 
 
@@ -143,7 +144,8 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
             rec["phi1q"], _, rec["phi2q"], _, _ = sh(x)
             rec["Hq"] = sh.foreshortening(x, opts.quadrature_points)
         if plastic[b]:
-            _, rec["cell_dphi1"], _, _, rec["cell_ddphi2"] = sh((np.arange(n1) + 0.5) * l / n1)
+            _, dphi1, _, _, ddphi2 = sh((np.arange(n1) + 0.5) * l / n1)
+            rec["cell_dphi1"], rec["cell_ddphi2"] = dphi1.T, ddphi2.T
             rec["cell_y"] = (np.arange(n2) + 0.5) * bm.height / n2 - bm.height / 2
             rec["cell_dV"] = bm.width * (l / n1) * (bm.height / n2)
         xp = np.asarray(probes, float) * l
@@ -186,7 +188,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
                      quasi_static_passes=opts.quasi_static_iterations)
     # two work records: the right-hand side and commit use the first, output samples the second, so a
     # sample taken between a step's last stage and its commit leaves that stage's state for commit
-    work = np.zeros(2, work_dtype(nb, n, lay.n_min, n_alg, n2, nl))
+    work = np.zeros(2, work_dtype(nb, n, lay.n_min, n_alg, n1, nl))
     work["solved_t"] = np.nan
     hist = np.zeros(1, history_dtype(nb, n1, n2, P, nl, n_alg))
     return data, hist, work, lay, shapes_of
@@ -282,7 +284,7 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
         positions.append(np.column_stack([w["r0"][b, 0] + c * u1 - s * u2, w["r0"][b, 1] + s * u1 + c * u2]))
         eps = np.zeros(len(x))
         if n1:
-            column = np.abs(h["eps_p"][b, :n1, :int(rec["n2"])]).max(axis=1)
+            column = np.abs(h["eps_p"][b, :int(rec["n2"]), :n1]).max(axis=0)
             eps = column[np.clip((x / l * n1).astype(int), 0, n1 - 1)]
         strains.append(eps)
         stations.append(x)

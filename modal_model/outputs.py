@@ -27,7 +27,7 @@ def commit(t, y, ctx):
     for b in range(d.order.shape[0]):
         bm = d.beams[b]
         if bm.plastic:
-            work, _, _ = plasticity.grid_state(bm, w.p[b], hist.eps_p[b], w.eps_buf, True)
+            work, _, _ = plasticity.grid_state(bm, w.p[b], hist.eps_p[b], w.cell_buf, True)
             hist.plastic_work[0] += work
             for k in range(bm.n_probes):
                 plasticity.probe_section(bm, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
@@ -102,7 +102,7 @@ def sample(t, y, ctx, row):
                 e_grav += stiffening.gravity_potential_correction(bm, d.gravity, th, p)
         e_el += elasticity.energy(bm, p)
         if bm.plastic:
-            work, p_fp, stored = plasticity.grid_state(bm, p, hist.eps_p[b], w.eps_buf, False)
+            work, p_fp, stored = plasticity.grid_state(bm, p, hist.eps_p[b], w.cell_buf, False)
             e_pl += work
             e_el += stored - p_fp
         if d.n_loads > 0:

@@ -33,60 +33,73 @@ def plastic_work(eps_p_old, eps_p_new, sigma_y, H):
 
 
 @njit(cache=True, fastmath=SUMS)
-def cell_strains(bm, p, i, out):
-    """Strain of the n2 cells of column i: eps = phi1'(x_i) p - y_j phi2''(x_i) p."""
-    axial = 0.0
-    curvature = 0.0
-    for k in range(p.shape[0]):
-        axial += bm.cell_dphi1[i, k] * p[k]
-        curvature += bm.cell_ddphi2[i, k] * p[k]
-    for j in range(bm.n2):
-        out[j] = axial - bm.cell_y[j] * curvature
-
-
-@njit(cache=True, fastmath=SUMS)
-def add_force(bm, p, eps_p_committed, Q):
-    """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map."""
-    E, sy, H = bm.E, bm.sigma_y, bm.hardening
-    w = bm.cell_dV * E
-    n = p.shape[0]
-    B1, B2, y = bm.cell_dphi1, bm.cell_ddphi2, bm.cell_y
+def column_strains(bm, p, axial, curvature):
+    """Centre-line strain phi1'(x_i) p and curvature phi2''(x_i) p at every cell column i."""
     for i in range(bm.n1):
-        axial = 0.0
-        curvature = 0.0
-        for k in range(n):
-            axial += B1[i, k] * p[k]
-            curvature += B2[i, k] * p[k]
-        s0 = 0.0
-        s1 = 0.0
-        committed = eps_p_committed[i]
-        for j in range(bm.n2):
-            ep = return_map(axial - y[j] * curvature, committed[j], E, sy, H)
-            s0 += ep
-            s1 += y[j] * ep
-        if s0 != 0.0 or s1 != 0.0:
-            for k in range(n):
-                Q[3 + k] += w * (B1[i, k] * s0 - B2[i, k] * s1)
+        axial[i] = 0.0
+        curvature[i] = 0.0
+    for k in range(p.shape[0]):
+        pk = p[k]
+        for i in range(bm.n1):
+            axial[i] += bm.cell_dphi1[k, i] * pk
+            curvature[i] += bm.cell_ddphi2[k, i] * pk
 
 
 @njit(cache=True, fastmath=SUMS)
-def grid_state(bm, p, eps_p_committed, eps_buf, commit):
+def add_force(bm, p, eps_p_committed, Q, buf):
+    """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map.
+
+    eps_p_committed[j, i] is the cell of layer j (height y_j) and column i; buf holds four rows
+    of n1 scratch. A layer's cells run together, one column after another, on vector units.
+    """
+    E, sy, H = bm.E, bm.sigma_y, bm.hardening
+    n1 = bm.n1
+    if n1 == 0:
+        return
+    axial, curvature, s0, s1 = buf[0], buf[1], buf[2], buf[3]
+    column_strains(bm, p, axial, curvature)
+    for i in range(n1):
+        s0[i] = 0.0
+        s1[i] = 0.0
+    for j in range(bm.n2):
+        yj = bm.cell_y[j]
+        committed = eps_p_committed[j]
+        for i in range(n1):
+            ep = return_map(axial[i] - yj * curvature[i], committed[i], E, sy, H)
+            s0[i] += ep
+            s1[i] += yj * ep
+    w = bm.cell_dV * E
+    for k in range(p.shape[0]):
+        f = 0.0
+        for i in range(n1):
+            f += bm.cell_dphi1[k, i] * s0[i] - bm.cell_ddphi2[k, i] * s1[i]
+        Q[3 + k] += w * f
+
+
+@njit(cache=True, fastmath=SUMS)
+def grid_state(bm, p, eps_p_committed, buf, commit):
     """Trial (or, with commit, committed) grid: returns (plastic work increment, p.f_p, 1/2 E eps_p^2 dV sum)."""
     E, sy, H = bm.E, bm.sigma_y, bm.hardening
     dV = bm.cell_dV
     work = 0.0
     p_fp = 0.0
     stored = 0.0
-    for i in range(bm.n1):
-        cell_strains(bm, p, i, eps_buf)
-        for j in range(bm.n2):
-            old = eps_p_committed[i, j]
-            ep = return_map(eps_buf[j], old, E, sy, H)
+    if bm.n1 == 0:
+        return work, p_fp, stored
+    axial, curvature = buf[0], buf[1]
+    column_strains(bm, p, axial, curvature)
+    for j in range(bm.n2):
+        yj = bm.cell_y[j]
+        committed = eps_p_committed[j]
+        for i in range(bm.n1):
+            eps = axial[i] - yj * curvature[i]
+            old = committed[i]
+            ep = return_map(eps, old, E, sy, H)
             work += dV * plastic_work(old, ep, sy, H)
-            p_fp += dV * E * eps_buf[j] * ep
+            p_fp += dV * E * eps * ep
             stored += 0.5 * dV * E * ep * ep
             if commit:
-                eps_p_committed[i, j] = ep
+                committed[i] = ep
     return work, p_fp, stored
 
 
