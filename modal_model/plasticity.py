@@ -112,15 +112,15 @@ def probe_section(bm, k, p, probe_committed, commit, out_eps_p):
     for m in range(p.shape[0]):
         axial += bm.probe_dphi1[k, m] * p[m]
         curvature += bm.probe_ddphi2[k, m] * p[m]
-    moment = 0.0
     nl = bm.n_layers
-    for j in range(nl + 2):
+    committed = probe_committed[k]
+    for j in range(nl + 2):                   # the layers, then the two surface fibres
+        out_eps_p[j] = return_map(axial - bm.probe_y[j] * curvature, committed[j], E, sy, H)
+    moment = 0.0
+    for j in range(nl):
         y = bm.probe_y[j]
-        old = probe_committed[k, j]
-        ep = return_map(axial - y * curvature, old, E, sy, H)
-        out_eps_p[j] = ep
-        if j < nl:
-            moment += bm.probe_layer_w[j] * E * (axial - y * curvature - ep) * y
-        if commit:
-            probe_committed[k, j] = ep
+        moment += bm.probe_layer_w[j] * E * (axial - y * curvature - out_eps_p[j]) * y
+    if commit:
+        for j in range(nl + 2):
+            committed[j] = out_eps_p[j]
     return moment
