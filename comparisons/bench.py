@@ -18,7 +18,8 @@ from .to_modal import run_modal
 
 PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
 # quasi-static axial modes, so nothing stiff is integrated, and tolerances on the slow motion that keep
-# the single pendulums and the elastic double within 3e-3 of peak of their scene's run
+# the single pendulums and the elastic double within 5e-3 of peak of their scene's run (the
+# elasto-plastic double, far more sensitive, departs by 9e-2: README, Modal model speed)
 CHEAPEST_MODAL = {"axial": "quasi-static", "rtol": 1e-6, "atol": 1e-9, "velocity_atol": "mode-frequency"}
 # RK4 is cheaper where dynamic axial modes hold the step at the stability limit, DOPRI5 where accuracy does
 MODAL_INTEGRATORS = ("dopri5", "rk4")
