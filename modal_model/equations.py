@@ -100,13 +100,15 @@ def accelerations(d, t, y, hist, w):
     """Set w.qm, w.vm (all minimal coordinates, quasi-static axial ones solved) and w.acc; False if M is singular."""
     nd = d.n_dyn
     N = w.qm.shape[0]
-    w.qm[:nd] = y[:nd]
-    w.vm[:nd] = y[nd:2 * nd]
+    for i in range(nd):                       # element loops, not slice copies: a slice copy compiles
+        w.qm[i] = y[i]                        # a shape check with its formatted error message
+        w.vm[i] = y[nd + i]
     w.vm[nd:] = 0.0
     if N == nd:
         reduced_system(d, t, w.qm, w.vm, hist, w)
         return cholesky_solve(w.Mred, w.Qred, w.L, w.acc, N)
-    w.qm[nd:] = hist.a_committed[:N - nd]
+    for r in range(N - nd):
+        w.qm[nd + r] = hist.a_committed[r]
     ok = True
     for _ in range(d.quasi_static_passes):
         reduced_system(d, t, w.qm, w.vm, hist, w)
@@ -128,7 +130,8 @@ def accelerations(d, t, y, hist, w):
 @njit(cache=True)
 def _remember(w, t, y, ok):
     w.solved_t[0] = t if ok else np.nan
-    w.solved_y[:] = y
+    for i in range(y.shape[0]):
+        w.solved_y[i] = y[i]
 
 
 @njit(cache=True)
@@ -155,8 +158,9 @@ def solve_state(d, t, y, hist, w):
     known = _remembered(w, t, y)
     if N == nd:
         if not known:
-            w.qm[:] = y[:nd]
-            w.vm[:] = y[nd:2 * nd]
+            for i in range(nd):
+                w.qm[i] = y[i]
+                w.vm[i] = y[nd + i]
             chain_kinematics(d, t, w.qm, w.vm, w)
         return
     if not known:

@@ -33,7 +33,8 @@ def commit(t, y, ctx):
                 plasticity.probe_section(bm, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
     nd = d.n_dyn
     N = w.qm.shape[0]
-    hist.a_committed[:N - nd] = w.qm[nd:]
+    for r in range(N - nd):
+        hist.a_committed[r] = w.qm[nd + r]
     forget_state(w)
 
 
