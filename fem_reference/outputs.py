@@ -181,7 +181,8 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
     row[c + 3] = pr.plastic_work[0]
     row[c + 4] = ext_work
     if pr.snap_q.shape[0] > k:
-        pr.snap_q[k] = q
+        for i in range(q.shape[0]):
+            pr.snap_q[k, i] = q[i]
         ne, nq, nf = data.eps_p_n.shape
         for e in range(ne):
             for j in range(nq):

@@ -22,8 +22,14 @@ def beam_accept(pdata, q, v):
     """History commit of a converged step: fibre plastic strains, chord angles, plastic
     work, then chord-angle tracking and probe fibres of the outputs."""
     data, idata, pr = pdata
-    data.eps_p_n[:, :, :] = data.eps_p_trial
-    data.beta_ref[:] = data.beta_out
+    # element loops, not slice copies: a slice copy compiles a shape check with its formatted message
+    ne, nq, nf = data.eps_p_n.shape
+    for e in range(ne):
+        for j in range(nq):
+            for f in range(nf):
+                data.eps_p_n[e, j, f] = data.eps_p_trial[e, j, f]
+    for e in range(data.beta_ref.shape[0]):
+        data.beta_ref[e] = data.beta_out[e]
     pr.plastic_work[0] += data.energies[1]
     update_probes(pr, q, data.sec_eps0, data.sec_kappa)
 
