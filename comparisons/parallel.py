@@ -95,7 +95,7 @@ def cost(task: Task, scene) -> float:
     return c
 
 
-COMPILE_COST = {"fem": 50.0, "modal": 90.0}      # cold compiles, s, measured
+COMPILE_COST = {"fem": 40.0, "modal": 75.0}      # cold compiles, s, measured
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
