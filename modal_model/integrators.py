@@ -77,6 +77,20 @@ def _next_step_size(err, h, facold, rejected_before, beta, expo1, safe, facc1, f
 
 
 @njit(cache=True)
+def _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats):
+    """Where a driver's call begins: the samples due at t, and, on the first call, k1 = f(t, y) and
+    the controller's memory. Returns (i_sample, the controller's last error ratio)."""
+    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
+        sample(t_samples[i_sample], y, ctx, rows[i_sample])
+        i_sample += 1
+    if start:
+        rhs(t, y, ctx, k1)
+        stats[2] += 1
+        memory[0] = 1e-4
+    return i_sample, memory[0]
+
+
+@njit(cache=True)
 def dopri5_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
                    rtol, atol, h_max, max_steps, stats):
     """Step from t until the first accepted step that reaches t_pause (y updated in place); only
@@ -105,14 +119,7 @@ def dopri5_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i
     ys = np.empty(n)
     beta, safe, facc1, facc2 = 0.04, 0.9, 5.0, 0.1
     expo1 = 0.2 - 0.75 * beta
-    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
-        sample(t_samples[i_sample], y, ctx, rows[i_sample])
-        i_sample += 1
-    if start:
-        rhs(t, y, ctx, k1)
-        stats[2] += 1
-        memory[0] = 1e-4
-    facold = memory[0]
+    i_sample, facold = _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats)
     steps = 0
     reject = False
     while t < t_pause:
@@ -214,14 +221,7 @@ def rk4_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sa
     # accuracy-limited steps (beta 0.1: 22 % more steps in the elastic-plastic scenes).
     beta, safe, facc1, facc2 = 0.08, 0.9, 5.0, 0.1
     expo1 = 0.25 - 0.75 * beta
-    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
-        sample(t_samples[i_sample], y, ctx, rows[i_sample])
-        i_sample += 1
-    if start:
-        rhs(t, y, ctx, k1)
-        stats[2] += 1
-        memory[0] = 1e-4
-    facold = memory[0]
+    i_sample, facold = _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats)
     steps = 0
     reject = False
     while t < t_pause:

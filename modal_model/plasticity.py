@@ -54,8 +54,6 @@ def add_force(bm, p, eps_p_committed, Q, buf):
     """
     E, sy, H = bm.E, bm.sigma_y, bm.hardening
     n1 = bm.n1
-    if n1 == 0:
-        return
     axial, curvature, s0, s1 = buf[0], buf[1], buf[2], buf[3]
     column_strains(bm, p, axial, curvature)
     for i in range(n1):
@@ -84,8 +82,6 @@ def grid_state(bm, p, eps_p_committed, buf, commit):
     work = 0.0
     p_fp = 0.0
     stored = 0.0
-    if bm.n1 == 0:
-        return work, p_fp, stored
     axial, curvature = buf[0], buf[1]
     column_strains(bm, p, axial, curvature)
     for j in range(bm.n2):
