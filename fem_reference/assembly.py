@@ -196,12 +196,7 @@ class Model:
         band = self.band if want_tangent else self._no_band
         if want_tangent:
             band[:] = 0.0
-        internal_force(q, self.elem_dofs, self.L0, self.beta_ref, self.B1, self.B2, self.secw,
-                       self.elem_EA, self.elem_EI, self.elem_E, self.elem_H, self.elem_sy,
-                       self.elem_fibres, self.fib_y, self.fib_A, self.eps_p,
-                       self.eps_p_trial, self.sec_eps0, self.sec_kappa, self.sec_M,
-                       self.beta_trial, self.f_int, band, self.dof_free, self.bw, scale,
-                       want_tangent, self.energies)
+        internal_force(self.element_data(), q, self.f_int, band, scale, want_tangent)
         return self.f_int
 
     def inertia(self, q, v, qdd, f, band=None, want_energy=False):

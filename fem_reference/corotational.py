@@ -30,6 +30,9 @@ def _wrap(a):
     return a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
 
 
+# The element arrays the kernels read. Committed history: eps_p_n (element, section, fibre) and
+# beta_ref (chord angles); every evaluation writes its trial values into eps_p_trial, beta_out and the
+# section buffers sec_eps0, sec_kappa, sec_M. dof_free, bw: the band structure of the free DOFs.
 ElementData = namedtuple("ElementData", [
     "elem_dofs", "L0", "beta_ref", "B1", "B2", "secw", "elem_EA", "elem_EI", "elem_E",
     "elem_H", "elem_sy", "elem_fibres", "fib_y", "fib_A", "eps_p_n", "eps_p_trial",
@@ -37,28 +40,20 @@ ElementData = namedtuple("ElementData", [
 
 
 @njit(cache=True)
-def evaluate(data, q, scale, want_tangent, f, band):
-    internal_force(q, data.elem_dofs, data.L0, data.beta_ref, data.B1, data.B2, data.secw,
-                   data.elem_EA, data.elem_EI, data.elem_E, data.elem_H, data.elem_sy,
-                   data.elem_fibres, data.fib_y, data.fib_A, data.eps_p_n,
-                   data.eps_p_trial, data.sec_eps0, data.sec_kappa, data.sec_M,
-                   data.beta_out, f, band, data.dof_free, data.bw, scale, want_tangent,
-                   data.energies)
-
-
-@njit(cache=True)
-def internal_force(q, elem_dofs, L0, beta_ref, B1, B2, secw,
-                   elem_EA, elem_EI, elem_E, elem_H, elem_sy, elem_fibres,
-                   fib_y, fib_A, eps_p_n,
-                   eps_p_trial, sec_eps0, sec_kappa, sec_M, beta_out,
-                   f, band, dof_free, bw, scale, want_tangent, energies):
+def internal_force(data, q, f, band, scale, want_tangent):
     """Internal force into f (all DOFs, zeroed here) and scale * tangent added into
     the band matrix band[i, j - i + bw] over free DOFs (dof_free[d] = -1 if fixed).
 
-    energies[0] = elastic strain energy, energies[1] = plastic work of this trial
+    data.energies[0] = elastic strain energy, [1] = plastic work of this trial
     relative to the committed plastic strains, int sigma_trial d eps_p (backward
     Euler, consistent with the return map).
     """
+    elem_dofs, L0, beta_ref, B1, B2, secw = data.elem_dofs, data.L0, data.beta_ref, data.B1, data.B2, data.secw
+    elem_EA, elem_EI, elem_E, elem_H, elem_sy = data.elem_EA, data.elem_EI, data.elem_E, data.elem_H, data.elem_sy
+    elem_fibres, fib_y, fib_A, eps_p_n, eps_p_trial = (data.elem_fibres, data.fib_y, data.fib_A, data.eps_p_n,
+                                                       data.eps_p_trial)
+    sec_eps0, sec_kappa, sec_M, beta_out = data.sec_eps0, data.sec_kappa, data.sec_M, data.beta_out
+    dof_free, bw, energies = data.dof_free, data.bw, data.energies
     ne = elem_dofs.shape[0]
     nq = B1.shape[1]
     nf = fib_y.shape[1]

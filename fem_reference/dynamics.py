@@ -10,7 +10,8 @@ from .assembly import Model
 from .banded import band_solve
 from .energy import energy_series
 from .problem import beam_residual
-from .integrator import AlphaParameters, integrate_steps
+from .integrator import (AlphaParameters, NewtonSettings, State, StepLoads, counters as new_counters,
+                         integrate_steps, newton_work)
 from .outputs import beam_columns, column_names, make_probe_data, normalise_probes, record_outputs
 
 
@@ -86,9 +87,9 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     probes = make_probe_data(model, n_out, options.keep_snapshots, probe_x)
     problem = BeamProblem(model, probes)
     length_scale = max(b.length for b in system.beams)
-    increment_tol = options.newton_dtol * length_scale
-    am, af, gam, bet = params.alpha_m, params.alpha_f, params.gamma, params.beta
-    res_tol = options.newton_atol + options.newton_rtol * problem.scale
+    scheme = params.scheme()
+    newton = NewtonSettings(options.newton_atol + options.newton_rtol * problem.scale,
+                            options.newton_dtol * length_scale, int(options.max_newton))
 
     q = model.q0.copy()
     v = model.v0.copy()
@@ -100,9 +101,13 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     presc_dofs = np.array([dof for dof, _ in model.prescribed], dtype=np.int64)
     patterns = np.array([pat for _, pat in model.load_patterns]).reshape(-1, model.ndof)
     f_ext_base = np.zeros(model.ndof)
-    power_prev = problem.f_ext(0.0).copy()
-    power_prev[presc_dofs] = f_res[presc_dofs]
-    counters = np.zeros(5)
+    now = State(q, v, qdd, a)
+    trial = State(np.empty_like(q), np.empty_like(v), np.empty_like(qdd), np.empty_like(a))
+    work = newton_work(model.band, model.ndof, model.free.size)
+    work.f_res[:] = f_res
+    work.power_prev[:] = problem.f_ext(0.0)
+    work.power_prev[presc_dofs] = f_res[presc_dofs]
+    counters = new_counters()
 
     def step_inputs(t_ends):
         factors = np.array([[load.factor(t) for load, _ in model.load_patterns] for t in t_ends])
@@ -117,14 +122,12 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     def run(t_start, h, count, record_every, step_offset):
         t_ends = t_start + h * np.arange(1, count + 1)
         factors, presc = step_inputs(t_ends)
-        return integrate_steps(problem.pdata, model.free, q, v, qdd, a, t_start, h, count,
-                                    record_every, step_offset, am, af, gam, bet, f_ext_base, patterns,
-                                    factors, presc_dofs, presc, res_tol, increment_tol,
-                                    options.max_newton, f_res, model.band, model.bw, power_prev,
-                                    counters)
+        loads = StepLoads(f_ext_base, patterns, factors, presc_dofs, presc)
+        return integrate_steps(problem.pdata, model.free, scheme, newton, now, trial, loads, t_start, h, count,
+                               record_every, step_offset, work, counters)
 
     def record(t):
-        record_outputs(problem.pdata, q, v, qdd, t, counters[3])
+        record_outputs(problem.pdata, q, v, qdd, t, counters.external_work[0])
 
     record(0.0)
     stats = {"step_cuts": 0, "rejected_steps": 0}
@@ -144,7 +147,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
             if ok is not True:
                 t_now = ok
                 status = (f"failed at t = {t_now:.6g} s: Newton did not converge after "
-                          f"{options.max_step_cuts} step halvings (last residual {counters[4]:.3e})")
+                          f"{options.max_step_cuts} step halvings (last residual {counters.last_residual[0]:.3e})")
                 t_fail = t_now
                 break
             n_done += 1
@@ -174,9 +177,9 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     c = 1 + n_beam_cols
     E_kin, V, E_el, E_pl, W_ext = (rows[:, c + i] for i in range(5))
     series.update(energy_series(E_kin, V, E_el, E_pl, W_ext))
-    stats["steps"] = int(counters[0])
-    stats["newton_iterations"] = int(counters[1])
-    stats["max_newton_in_step"] = int(counters[2])
+    stats["steps"] = int(counters.steps[0])
+    stats["newton_iterations"] = int(counters.newton_iterations[0])
+    stats["max_newton_in_step"] = int(counters.max_newton_in_step[0])
     stats["wall_time"] = wall
     stats["simulated_time"] = t_now
     stats["wall_per_simulated_second"] = wall / t_now if t_now > 0 else float("nan")

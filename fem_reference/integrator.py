@@ -23,6 +23,7 @@ tenfold per iteration (it changes little within a step); otherwise it is rebuilt
 """
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,31 +52,51 @@ class AlphaParameters:
         beta = 0.25 * (gamma + 0.5) ** 2
         return cls(am, af, gamma, beta)
 
+    def scheme(self) -> "Scheme":
+        return Scheme(self.alpha_m, self.alpha_f, self.gamma, self.beta)
 
-@dataclass
-class State:
-    t: float
-    q: np.ndarray
-    v: np.ndarray
-    qdd: np.ndarray   # true acceleration (satisfies the equations of motion)
-    a: np.ndarray     # generalised-alpha pseudo acceleration
 
-    def copy(self):
-        return State(self.t, self.q.copy(), self.v.copy(), self.qdd.copy(), self.a.copy())
+# the records of the compiled stepping: each a namedtuple of arrays or numbers, typed by dtypes and
+# dimension counts alone, so one compile serves every element, fibre and beam count
+Scheme = namedtuple("Scheme", ["alpha_m", "alpha_f", "gamma", "beta"])
+NewtonSettings = namedtuple("NewtonSettings", ["residual_tol", "increment_tol", "max_iterations"])
+# q, v, qdd (the true acceleration, which satisfies the equations of motion), a (the pseudo acceleration)
+State = namedtuple("State", ["q", "v", "qdd", "a"])
+# nodal loads base + sum factors[s, l] patterns[l] and the prescribed DOFs' values, rates and second
+# rates prescribed[s, 0..2, k], at the end of each step s
+StepLoads = namedtuple("StepLoads", ["base", "patterns", "factors", "prescribed_dofs", "prescribed"])
+# band: the iteration matrix; f_res: the residual of all DOFs; rhs: the free DOFs' right-hand side;
+# power_prev: the generalised forces doing external work at the current state
+NewtonWork = namedtuple("NewtonWork", ["band", "f_res", "rhs", "f_ext", "power_new", "power_prev"])
+Counters = namedtuple("Counters", ["steps", "newton_iterations", "max_newton_in_step", "external_work",
+                                   "last_residual"])
+
+
+def counters() -> Counters:
+    """Each counter a one-element array, advanced in place by the compiled stepping."""
+    return Counters(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1), np.zeros(1))
+
+
+def newton_work(band, n_dof, n_free) -> NewtonWork:
+    return NewtonWork(band, np.zeros(n_dof), np.zeros(n_free), np.zeros(n_dof), np.zeros(n_dof), np.zeros(n_dof))
 
 
 @njit(cache=True)
-def newton_step(data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
-                f_ext, presc_dofs, presc_q, presc_v, presc_a, res_tol, dtol, max_newton,
-                q, v, qdd, a, f_res, band, bw, rhs):
-    """One step from (q_n, v_n, qdd_n, a_n), result in (q, v, qdd, a).
+def newton_step(data, free, scheme, newton, h, start, end, f_ext, presc_dofs, presc_q, presc_v, presc_a, work):
+    """One step of size h from the State ``start``, its result in the State ``end``.
 
-    Converged when the residual is below res_tol, or when the correction the
-    residual asks for moves no DOF by more than dtol: the state just evaluated is
-    then accepted as is, so the trial history left by `evaluate` belongs to it.
-    Returns (status, iterations, residual norm); status 1 ok, 0 no convergence,
-    -1 singular matrix or non-finite residual.
+    Converged when the residual is below newton.residual_tol, or when the correction
+    the residual asks for moves no DOF by more than newton.increment_tol: the state
+    just evaluated is then accepted as is, so the trial history left by the residual
+    belongs to it. Returns (status, iterations, residual norm); status 1 ok, 0 no
+    convergence, -1 singular matrix or non-finite residual.
     """
+    q_n, v_n, qdd_n, a_n = start.q, start.v, start.qdd, start.a
+    q, v, qdd, a = end.q, end.v, end.qdd, end.a
+    am, af, gamma, beta = scheme.alpha_m, scheme.alpha_f, scheme.gamma, scheme.beta
+    res_tol, dtol, max_newton = newton.residual_tol, newton.increment_tol, newton.max_iterations
+    f_res, band, rhs = work.f_res, work.band, work.rhs
+    bw = data[0].bw
     n = q_n.size
     nfree = free.size
     a_fac = (1.0 - af) / (1.0 - am)
@@ -135,66 +156,53 @@ def newton_step(data, free, q_n, v_n, qdd_n, a_n, h, am, af, gamma, beta,
 
 
 @njit(cache=True)
-def integrate_steps(data, free, q, v, qdd, a, t0, h, n_steps, record_every,
-                    step_offset,
-                    am, af, gamma, beta, f_ext_base, load_patterns, load_factors, presc_dofs, presc,
-                    res_tol, dtol, max_newton, f_res, band, bw, power_prev, counters):
-    """n_steps steps of size h from (q, v, qdd, a), advanced in place.
+def integrate_steps(data, free, scheme, newton, now, trial, loads, t0, h, n_steps, record_every, step_offset,
+                    work, counters):
+    """n_steps steps of size h from the State ``now``, advanced in place (``trial`` is scratch).
 
-    load_factors[s, l] scales load_patterns[l] at the end of step s, presc[s, 0..2, k]
-    are the prescribed values, rates and second rates at the end of step s. After each
-    converged step `accept(data, q, v)` commits the problem's history, and every
-    record_every steps (counted from step_offset; 0: never) `record(data, q, v, qdd, t, external_work)` stores outputs. power_prev holds
-    the generalised forces doing external work at the current state (nodal loads on free
-    DOFs, the residual force i.e. load plus reaction on prescribed DOFs); the trapezoidal
-    work of each step is added into counters[3].
-    counters: [0] steps done, [1] Newton iterations, [2] max iterations in a step,
-    [3] external work, [4] last residual norm.
+    After each converged step `accept(data, q, v)` commits the problem's history, and every
+    record_every steps (counted from step_offset; 0: never) `record(data, q, v, qdd, t,
+    external_work)` stores outputs. The external work of each step, the trapezoidal rule on the
+    generalised forces (nodal loads on free DOFs; on prescribed DOFs the residual force, i.e.
+    load plus reaction), accumulates in counters.external_work.
     Returns the number of steps completed (< n_steps when Newton failed).
     """
-    n = q.size
-    q1 = np.empty(n)
-    v1 = np.empty(n)
-    qdd1 = np.empty(n)
-    a1 = np.empty(n)
-    f_ext = np.empty(n)
-    power_new = np.empty(n)
-    rhs = np.empty(free.size)
-    nl = load_patterns.shape[0]
+    n = now.q.size
+    q, v, qdd, a = now.q, now.v, now.qdd, now.a
+    f_ext, power_new, power_prev, f_res = work.f_ext, work.power_new, work.power_prev, work.f_res
+    presc_dofs = loads.prescribed_dofs
+    nl = loads.patterns.shape[0]
     for s in range(n_steps):
         for i in range(n):
-            f_ext[i] = f_ext_base[i]
+            f_ext[i] = loads.base[i]
         for l in range(nl):
-            fac = load_factors[s, l]
+            fac = loads.factors[s, l]
             for i in range(n):
-                f_ext[i] += fac * load_patterns[l, i]
-        code, its, rn = newton_step(data, free, q, v, qdd, a, h, am, af, gamma, beta,
-                                    f_ext, presc_dofs, presc[s, 0], presc[s, 1], presc[s, 2],
-                                    res_tol, dtol, max_newton, q1, v1, qdd1, a1, f_res, band, bw,
-                                    rhs)
-        counters[1] += its
-        counters[4] = rn
+                f_ext[i] += fac * loads.patterns[l, i]
+        code, its, rn = newton_step(data, free, scheme, newton, h, now, trial, f_ext, presc_dofs,
+                                    loads.prescribed[s, 0], loads.prescribed[s, 1], loads.prescribed[s, 2], work)
+        counters.newton_iterations[0] += its
+        counters.last_residual[0] = rn
         if code != 1:
             return s
-        if its > counters[2]:
-            counters[2] = its
-        accept(data, q1, v1)
-        # external work: trapezoidal rule on the generalised forces
+        if its > counters.max_newton_in_step[0]:
+            counters.max_newton_in_step[0] = its
+        accept(data, trial.q, trial.v)
         for i in range(n):
             power_new[i] = f_ext[i]
         for k in range(presc_dofs.size):
             power_new[presc_dofs[k]] = f_res[presc_dofs[k]]
         w = 0.0
         for i in range(n):
-            w += 0.5 * (power_prev[i] + power_new[i]) * (q1[i] - q[i])
+            w += 0.5 * (power_prev[i] + power_new[i]) * (trial.q[i] - q[i])
             power_prev[i] = power_new[i]
-        counters[3] += w
+        counters.external_work[0] += w
         for i in range(n):
-            q[i] = q1[i]
-            v[i] = v1[i]
-            qdd[i] = qdd1[i]
-            a[i] = a1[i]
-        counters[0] += 1
+            q[i] = trial.q[i]
+            v[i] = trial.v[i]
+            qdd[i] = trial.qdd[i]
+            a[i] = trial.a[i]
+        counters.steps[0] += 1
         if record_every > 0 and (step_offset + s + 1) % record_every == 0:
-            record(data, q, v, qdd, t0 + (s + 1) * h, counters[3])
+            record(data, q, v, qdd, t0 + (s + 1) * h, counters.external_work[0])
     return n_steps

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .corotational import evaluate as internal_evaluate
+from .corotational import internal_force
 from .inertia import inertia_force
 from .outputs import update_probes
 
@@ -13,7 +13,7 @@ from .outputs import update_probes
 def beam_residual(pdata, q, v, qdd, c, want_matrix, f, band):
     """f = inertia - gravity + internal force (all DOFs), band += M + c K (free DOFs)."""
     data, idata, pr = pdata
-    internal_evaluate(data, q, c, want_matrix, f, band)
+    internal_force(data, q, f, band, c, want_matrix)
     inertia_force(idata, q, v, qdd, f, band, data.dof_free, data.bw, want_matrix, False)
 
 

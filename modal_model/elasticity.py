@@ -3,8 +3,8 @@ from numba import njit
 
 
 @njit(cache=True)
-def add_force(bm, p, Q):
-    K = bm.K
+def add_force(bd, b, p, Q):
+    K = bd.K[b]
     n = p.shape[0]
     for k in range(n):
         s = 0.0
@@ -14,8 +14,8 @@ def add_force(bm, p, Q):
 
 
 @njit(cache=True)
-def energy(bm, p):
-    K = bm.K
+def energy(bd, b, p):
+    K = bd.K[b]
     n = p.shape[0]
     e = 0.0
     for k in range(n):

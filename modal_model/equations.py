@@ -21,30 +21,30 @@ from .linalg import cholesky_solve
 def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, with_deformation_forces=True):
     """M and Q of beam b; without deformation forces (elastic, plastic, end loads) Q holds only the
     inertial and gravity terms, which is all the kinetic energy needs of it."""
-    bm = d.beams[b]
+    bd = d.beams
     M[:, :] = 0.0
     Q[:] = 0.0
     if d.level == stiffening.FULL:
-        full_kinematics.add_mass_and_forces(bm, d.gravity, theta, p, theta_dot, p_dot, M, Q, w.scratch)
+        full_kinematics.add_mass_and_forces(bd, b, d.gravity, theta, p, theta_dot, p_dot, M, Q, w.scratch)
     else:
-        floating_frame.add_mass_and_forces(bm, d.gravity, theta, p, theta_dot, p_dot, M, Q)
+        floating_frame.add_mass_and_forces(bd, b, d.gravity, theta, p, theta_dot, p_dot, M, Q)
         if d.level == stiffening.FIRST_ORDER:
-            stiffening.add_first_order(bm, d.gravity, theta, p, theta_dot, M, Q)
+            stiffening.add_first_order(bd, b, d.gravity, theta, p, theta_dot, M, Q)
     if not with_deformation_forces:
         return
-    elasticity.add_force(bm, p, Q)
-    if bm.plastic:
-        plasticity.add_force(bm, p, hist.eps_p[b], Q, w.cell_buf)
+    elasticity.add_force(bd, b, p, Q)
+    if bd.plastic[b]:
+        plasticity.add_force(bd, b, p, hist.eps_p[b], Q, w.cell_buf)
     if d.n_loads > 0:
-        loads.add_end_loads(bm, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
+        loads.add_end_loads(bd, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
 
 
 @njit(cache=True, inline="always")
-def _selected_column(bm, i):
-    """Row i >= 2 of a beam's T is the unit row of this column of the reduced coordinates (-1: none)."""
+def _selected_column(bd, b, i):
+    """Row i >= 2 of beam b's T is the unit row of this column of the reduced coordinates (-1: none)."""
     if i == 2:
-        return -1 if bm.root_kind == CLAMP else bm.theta_index
-    return bm.p_index[i - 3]
+        return -1 if bd.root_kind[b] == CLAMP else bd.theta_index[b]
+    return bd.p_index[b, i - 3]
 
 
 @njit(cache=True)
@@ -60,38 +60,39 @@ def reduced_system(d, t, qm, vm, hist, w):
     w.Mred[:, :] = 0.0
     w.Qred[:] = 0.0
     Mi, Qi, MT = w.Mi, w.Qi, w.MT
+    bd = d.beams
     for b in range(d.order.shape[0]):
-        bm = d.beams[b]
         beam_mass_and_forces(d, b, t, w.theta[b], w.p[b], w.theta_dot[b], w.p_dot[b], hist, w, Mi, Qi)
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
             Qi[i] -= Mi[i, 0] * w.gam[b, 0] + Mi[i, 1] * w.gam[b, 1] + Mi[i, 2] * w.gam[b, 2]
         for i in range(2, nf):
-            r = _selected_column(bm, i)
+            r = _selected_column(bd, b, i)
             if r < 0:
                 continue
             w.Qred[r] += Qi[i]
             for j in range(2, nf):
-                c = _selected_column(bm, j)
+                c = _selected_column(bd, b, j)
                 if c >= 0:
                     w.Mred[r, c] += Mi[i, j]
-        if bm.root_kind != HINGE:
+        if bd.root_kind[b] != HINGE:
             continue
         T = w.T[b]
-        nd = bm.n_dense
+        nd = bd.n_dense[b]
+        dense_columns = bd.dense_columns[b]
         for i in range(nf):                   # MT = M [T_0; T_1] over the dense columns
             for k in range(nd):
-                c = bm.dense_columns[k]
+                c = dense_columns[k]
                 MT[i, k] = Mi[i, 0] * T[0, c] + Mi[i, 1] * T[1, c]
         for k in range(nd):
-            c = bm.dense_columns[k]
+            c = dense_columns[k]
             w.Qred[c] += T[0, c] * Qi[0] + T[1, c] * Qi[1]
             for i in range(2, nf):            # the origin rows against the selected ones, and M's symmetry
-                r = _selected_column(bm, i)
+                r = _selected_column(bd, b, i)
                 if r >= 0:
                     w.Mred[r, c] += MT[i, k]
                     w.Mred[c, r] += MT[i, k]
             for k2 in range(nd):
-                c2 = bm.dense_columns[k2]
+                c2 = dense_columns[k2]
                 w.Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
 
 
@@ -170,9 +171,7 @@ def solve_state(d, t, y, hist, w):
 
 @njit(cache=True)
 def rhs(t, y, ctx, out):
-    d, hist_array, work_array = ctx
-    hist = hist_array[0]
-    w = work_array[0]
+    d, hist, w, _ = ctx
     ok = accelerations(d, t, y, hist, w)
     _remember(w, t, y, ok)
     nd = d.n_dyn

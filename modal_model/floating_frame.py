@@ -9,15 +9,16 @@ from numba import njit
 
 
 @njit(cache=True)
-def add_mass_and_forces(bm, g, theta, p, theta_dot, p_dot, M, Q):
+def add_mass_and_forces(bd, b, g, theta, p, theta_dot, p_dot, M, Q):
+    """Beam b's zero-order M and Q (added into M, Q)."""
     c, s = np.cos(theta), np.sin(theta)
     gx, gy = g[0], g[1]
     f1 = c * gx + s * gy                   # f = A^T g
     f2 = -s * gx + c * gy
-    Y1, Y2, Z11, Z12 = bm.Y1, bm.Y2, bm.Z11, bm.Z12
-    W11, W12, W21, W22 = bm.W11, bm.W12, bm.W21, bm.W22
+    Y1, Y2, Z11, Z12 = bd.Y1[b], bd.Y2[b], bd.Z11[b], bd.Z12[b]
+    W11, W12, W21, W22 = bd.W11[b], bd.W12[b], bd.W21[b], bd.W22[b]
     n = p.shape[0]
-    m, E1, J11 = bm.m, bm.E1, bm.J11
+    m, E1, J11 = bd.m[b], bd.E1[b], bd.J11[b]
     Y1p = Y2p = Y1v = Y2v = Z11p = Z11v = 0.0
     for k in range(n):
         Y1p += Y1[k] * p[k]
@@ -60,14 +61,15 @@ def add_mass_and_forces(bm, g, theta, p, theta_dot, p_dot, M, Q):
 
 
 @njit(cache=True)
-def gravity_potential(bm, g, r0, theta, p):
+def gravity_potential(bd, b, g, r0, theta, p):
     """-int mu g . r dx, without the foreshortening part (added in stiffening.py)."""
     c, s = np.cos(theta), np.sin(theta)
     gx, gy = g[0], g[1]
     f1 = c * gx + s * gy
     f2 = -s * gx + c * gy
+    Y1, Y2 = bd.Y1[b], bd.Y2[b]
     Y1p = Y2p = 0.0
     for k in range(p.shape[0]):
-        Y1p += bm.Y1[k] * p[k]
-        Y2p += bm.Y2[k] * p[k]
-    return -(bm.m * (gx * r0[0] + gy * r0[1]) + f1 * (bm.E1 + Y1p) + f2 * Y2p)
+        Y1p += Y1[k] * p[k]
+        Y2p += Y2[k] * p[k]
+    return -(bd.m[b] * (gx * r0[0] + gy * r0[1]) + f1 * (bd.E1[b] + Y1p) + f2 * Y2p)

@@ -11,7 +11,7 @@ from numba import njit
 
 
 @njit(cache=True)
-def add_mass_and_forces(bm, grav, theta, p, theta_dot, p_dot, M, Q, work):
+def add_mass_and_forces(bd, b, grav, theta, p, theta_dot, p_dot, M, Q, work):
     n = p.shape[0]
     c, s = np.cos(theta), np.sin(theta)
     gx, gy = grav[0], grav[1]
@@ -31,12 +31,13 @@ def add_mass_and_forces(bm, grav, theta, p, theta_dot, p_dot, M, Q, work):
     Qp = work[6, :n]
     Qp[:] = 0.0
     Mpp = M[3:, 3:]
-    for g in range(bm.n_quad):
-        wm = bm.wq_mu[g]
-        x = bm.xq[g]
-        phi1 = bm.phi1q[g]
-        phi2 = bm.phi2q[g]
-        H = bm.Hq[g]
+    wq_mu, xq, phi1q, phi2q, Hq = bd.wq_mu[b], bd.xq[b], bd.phi1q[b], bd.phi2q[b], bd.Hq[b]
+    for g in range(bd.n_quad[b]):
+        wm = wq_mu[g]
+        x = xq[g]
+        phi1 = phi1q[g]
+        phi2 = phi2q[g]
+        H = Hq[g]
         u1 = x
         u2 = 0.0
         vHv = 0.0
@@ -76,7 +77,7 @@ def add_mass_and_forces(bm, grav, theta, p, theta_dot, p_dot, M, Q, work):
             Qp[k] += wm * (up1[k] * e1 + phi2[k] * e2)
             for j in range(n):
                 Mpp[k, j] += wm * (up1[k] * up1[j] + phi2[k] * phi2[j])
-    m = bm.m
+    m = bd.m[b]
     M[0, 0] += m
     M[1, 1] += m
     M[0, 2] += c * S_rt1 - s * S_rt2
@@ -98,21 +99,22 @@ def add_mass_and_forces(bm, grav, theta, p, theta_dot, p_dot, M, Q, work):
 
 
 @njit(cache=True)
-def gravity_potential(bm, grav, r0, theta, p):
+def gravity_potential(bd, b, grav, r0, theta, p):
     c, s = np.cos(theta), np.sin(theta)
     gx, gy = grav[0], grav[1]
     f1 = c * gx + s * gy
     f2 = -s * gx + c * gy
     n = p.shape[0]
-    V = -bm.m * (gx * r0[0] + gy * r0[1])
-    for g in range(bm.n_quad):
-        u1 = bm.xq[g]
+    V = -bd.m[b] * (gx * r0[0] + gy * r0[1])
+    wq_mu, xq, phi1q, phi2q, Hq = bd.wq_mu[b], bd.xq[b], bd.phi1q[b], bd.phi2q[b], bd.Hq[b]
+    for g in range(bd.n_quad[b]):
+        u1 = xq[g]
         u2 = 0.0
         for k in range(n):
             hp = 0.0
             for j in range(n):
-                hp += bm.Hq[g, k, j] * p[j]
-            u1 += bm.phi1q[g, k] * p[k] - 0.5 * p[k] * hp
-            u2 += bm.phi2q[g, k] * p[k]
-        V -= bm.wq_mu[g] * (f1 * u1 + f2 * u2)
+                hp += Hq[g, k, j] * p[j]
+            u1 += phi1q[g, k] * p[k] - 0.5 * p[k] * hp
+            u2 += phi2q[g, k] * p[k]
+        V -= wq_mu[g] * (f1 * u1 + f2 * u2)
     return V

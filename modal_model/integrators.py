@@ -5,17 +5,17 @@ The equations are three functions: ``rhs(t, y, ctx, out)``, ``commit(t, y, ctx)`
 ``sample(t, y, ctx, row)`` (called at every output time with the dense-output
 state, before the step that contains it is committed).
 
-- ``dopri5_advance``: Dormand-Prince 5(4) with Hairer's stabilised step-size
-  controller and 4th-order dense output, compiled whole with numba so the cost per
-  step is that of the right-hand side. It calls the three functions by name, as
-  module globals: numba caches a compiled function on disk only when its callees
-  are globals (a function passed as an argument is a run-time address), and the
-  cache is what turns a 10-30 s compile into a 0.5 s load.
-- ``rk4_advance``: classical Runge-Kutta 4 with an embedded third-order estimate from
-  the first-same-as-last stage, so 4 right-hand sides per step instead of DOPRI5's 6.
-  The point is stability, not accuracy: with dynamic axial modes (omega up to ~4e4
-  rad/s) an explicit step is held at the stability limit on the imaginary axis, which
-  is |h omega| = 2.83 for RK4 against about 1 for DOPRI5 as its controller runs it
+- ``advance``: one compiled driver for every explicit Runge-Kutta method of
+  ``tableaux.py`` (the method is data), with the step-size controller of
+  ``step_control.py`` and the solver state of ``SolverState``. It calls the three
+  functions by name, as module globals: numba caches a compiled function on disk only
+  when its callees are globals (a function passed as an argument is a run-time
+  address), and the cache is what turns a compile into a load.
+  Methods: DOPRI5 (Dormand-Prince 5(4)) and RK4 (classical, with an embedded
+  third-order estimate, 4 right-hand sides per step instead of DOPRI5's 6). RK4's point
+  is stability, not accuracy: with dynamic axial modes (omega up to ~4e4 rad/s) an
+  explicit step is held at the stability limit on the imaginary axis, which is
+  |h omega| = 2.83 for RK4 against about 1 for DOPRI5 as its controller runs it
   (DOPRI5's polynomial is weakly unstable there, |R(1.5i)| = 1.003). RK4 damps the
   unresolved axial vibration (|R(2.5i)| = 0.51): numerical dissipation, not physics.
   Where the axial vibration is driven instead (yield events keep exciting it in the
@@ -29,11 +29,15 @@ state, before the step that contains it is committed).
   dynamic axial modes with large tolerances; one Python call per step, so it takes
   the three functions as arguments.
 """
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
 from .equations import rhs
 from .outputs import commit, sample
+from .step_control import after_accepted, after_rejected, controller_state, pi_controller
+from .tableaux import METHODS
 
 OK, STEP_TOO_SMALL, TOO_MANY_STEPS, NOT_FINITE = 0, 1, 2, 3
 STATUS_TEXT = {
@@ -43,18 +47,33 @@ STATUS_TEXT = {
     NOT_FINITE: "the right-hand side is not finite (singular mass matrix or blow-up)",
 }
 
-# Dormand & Prince (1980) coefficients; dense output of Hairer, Norsett & Wanner, DOPRI5.
-C2, C3, C4, C5 = 1 / 5, 3 / 10, 4 / 5, 8 / 9
-A21 = 1 / 5
-A31, A32 = 3 / 40, 9 / 40
-A41, A42, A43 = 44 / 45, -56 / 15, 32 / 9
-A51, A52, A53, A54 = 19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729
-A61, A62, A63, A64, A65 = 9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656
-A71, A73, A74, A75, A76 = 35 / 384, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84
-E1, E3, E4, E5, E6, E7 = 71 / 57600, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40
-D1, D3, D4, D5 = -12715105075 / 11282082432, 87487479700 / 32700410799, -10690763975 / 1880347072, \
-    701980252875 / 199316789632
-D6, D7 = -1453857185 / 822651844, 69997945 / 29380423
+# PI controllers in Hairer's parametrisation. For RK4 a larger beta rejects fewer steps at the stability
+# limit (beta 0.04: 27 % of steps rejected, 0.08: 17 %), but it also lowers the error the controller
+# settles at, safe^(1 / (exponent - beta)), which shrinks accuracy-limited steps (beta 0.1: 22 % more
+# steps in the elastic-plastic scenes).
+CONTROLLERS = {"dopri5": pi_controller(error_order=4, beta=0.04), "rk4": pi_controller(error_order=3, beta=0.08)}
+
+# t, h: the time reached and the next step to try; k[0] = f(t, y) (first-same-as-last)
+SolverState = namedtuple("SolverState", ["t", "h", "y", "k", "y_stage", "y_new", "y_dense", "dense_weights"])
+
+
+def solver_state(method, t0: float, y0: np.ndarray, h0: float) -> SolverState:
+    n, s = y0.shape[0], method.c.shape[0]
+    return SolverState(np.array([t0]), np.array([h0]), y0.copy(), np.zeros((s, n)), np.zeros(n), np.zeros(n),
+                       np.zeros(n), np.zeros(s))
+
+
+def explicit_integrator(name: str, t0: float, y0: np.ndarray, h0: float):
+    """(method, controller, its state, solver state) of an explicit method by its option name."""
+    method = METHODS[name]
+    return method, CONTROLLERS[name], controller_state(), solver_state(method, t0, y0, h0)
+
+
+@njit(cache=True)
+def begin(ctx, state, stats):
+    """The first slope, f(t0, y0)."""
+    rhs(state.t[0], state.y, ctx, state.k[0])
+    stats[2] += 1
 
 
 @njit(cache=True)
@@ -66,228 +85,104 @@ def _step_towards(t, h, t_end, h_max):
 
 
 @njit(cache=True)
-def _next_step_size(err, h, facold, rejected_before, beta, expo1, safe, facc1, facc2):
-    """After an accepted step: Hairer's PI (Gustafsson) controller; no growth right after a rejection.
-    Returns (h_next, facold for the next step)."""
-    fac = max(facc2, min(facc1, err ** expo1 / facold ** beta / safe))
-    h_next = h / fac
-    if rejected_before:
-        h_next = min(h_next, h)
-    return h_next, max(err, 1e-4)
+def _combine(y, k, stages, weights, factor, divisor, h, m):
+    """Component m of y + (h factor) (sum of weights k[stages], in order) / divisor."""
+    acc = 0.0
+    for q in range(stages.shape[0]):
+        j = stages[q]
+        if j < 0:
+            break
+        acc += weights[q] * k[j, m]
+    return y + h * factor * acc / divisor
 
 
 @njit(cache=True)
-def _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats):
-    """Where a driver's call begins: the samples due at t, and, on the first call, k1 = f(t, y) and
-    the controller's memory. Returns (i_sample, the controller's last error ratio)."""
+def _sample_due(ctx, method, state, t, h, t_new, t_samples, i_sample, rows):
+    """Dense output at the output times in (t, t_new], before the step is committed."""
+    k, s = state.k, method.c.shape[0]
+    n = state.y.shape[0]
+    degree = method.dense.shape[1]
+    while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
+        theta = (t_samples[i_sample] - t) / h
+        for j in range(s):
+            w = 0.0
+            power = theta
+            for p in range(degree):
+                w += method.dense[j, p] * power
+                power *= theta
+            state.dense_weights[j] = w
+        for m in range(n):
+            acc = 0.0
+            for j in range(s):
+                acc += state.dense_weights[j] * k[j, m]
+            state.y_dense[m] = state.y[m] + h * acc
+        sample(t_samples[i_sample], state.y_dense, ctx, rows[i_sample])
+        i_sample += 1
+    return i_sample
+
+
+@njit(cache=True)
+def advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sample, rows,
+            rtol, atol, h_max, max_steps, stats):
+    """Step until the first accepted step that reaches t_pause; only t_end is landed on exactly,
+    so pausing (for progress) does not change the steps taken. Returns (status, i_sample).
+
+    Samples the output times up to the time reached (``sample``), commits every accepted step
+    (``commit``). atol: one absolute tolerance per component of y. stats: [accepted, rejected,
+    rhs evaluations], accumulated in place. ``state`` and ``ctl_state`` carry everything from
+    one call to the next.
+    """
+    y, k, y_new = state.y, state.k, state.y_new
+    n = y.shape[0]
+    s = method.c.shape[0]
+    last_stage = s - 1
+    t, h = state.t[0], state.h[0]
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
         sample(t_samples[i_sample], y, ctx, rows[i_sample])
         i_sample += 1
-    if start:
-        rhs(t, y, ctx, k1)
-        stats[2] += 1
-        memory[0] = 1e-4
-    return i_sample, memory[0]
-
-
-@njit(cache=True)
-def dopri5_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
-                   rtol, atol, h_max, max_steps, stats):
-    """Step from t until the first accepted step that reaches t_pause (y updated in place); only
-    t_end is landed on exactly, so pausing (for progress) does not change the steps taken.
-    Returns (status, t, h, i_sample).
-
-    Carried from call to call: k1 = f(t, y) (first-same-as-last) and memory[0], the step-size
-    controller's last error ratio; ``start``: initialise both.
-    atol: one absolute tolerance per component of y. stats: [accepted, rejected, rhs evaluations]
-    accumulated in place.
-    """
-    n = y.shape[0]
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    k6 = np.empty(n)
-    k7 = np.empty(n)
-    yt = np.empty(n)
-    ynew = np.empty(n)
-    r1 = np.empty(n)
-    r2 = np.empty(n)
-    r3 = np.empty(n)
-    r4 = np.empty(n)
-    r5 = np.empty(n)
-    ys = np.empty(n)
-    beta, safe, facc1, facc2 = 0.04, 0.9, 5.0, 0.1
-    expo1 = 0.2 - 0.75 * beta
-    i_sample, facold = _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats)
     steps = 0
-    reject = False
     while t < t_pause:
         if steps >= max_steps:
-            return TOO_MANY_STEPS, t, h, i_sample
+            state.t[0], state.h[0] = t, h
+            return TOO_MANY_STEPS, i_sample
         h, last = _step_towards(t, h, t_end, h_max)
         if h <= 1e-14 * max(1.0, abs(t)):
-            return STEP_TOO_SMALL, t, h, i_sample
-        for i in range(n):
-            yt[i] = y[i] + h * A21 * k1[i]
-        rhs(t + C2 * h, yt, ctx, k2)
-        for i in range(n):
-            yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
-        rhs(t + C3 * h, yt, ctx, k3)
-        for i in range(n):
-            yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
-        rhs(t + C4 * h, yt, ctx, k4)
-        for i in range(n):
-            yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-        rhs(t + C5 * h, yt, ctx, k5)
-        for i in range(n):
-            yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-        rhs(t + h, yt, ctx, k6)
-        for i in range(n):
-            ynew[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-        rhs(t + h, ynew, ctx, k7)
-        stats[2] += 6
+            state.t[0], state.h[0] = t, h
+            return STEP_TOO_SMALL, i_sample
+        for i in range(1, s):
+            target = y_new if i == last_stage else state.y_stage
+            for m in range(n):
+                target[m] = _combine(y[m], k, method.row_stages[i], method.row_weights[i], method.row_factor[i],
+                                     method.row_divisor[i], h, m)
+            rhs(t + method.c[i] * h, target, ctx, k[i])
+        stats[2] += s - 1
         steps += 1
         err = 0.0
-        for i in range(n):
-            sk = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
-            e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sk
+        for m in range(n):
+            sk = atol[m] + rtol * max(abs(y[m]), abs(y_new[m]))
+            e = _combine(0.0, k, method.error_stages, method.error_weights, method.error_factor[0],
+                         method.error_divisor[0], h, m) / sk
             err += e * e
         err = np.sqrt(err / n)
-        if not np.isfinite(err):
-            if h < 1e-12:
-                return NOT_FINITE, t, h, i_sample
-            h *= 0.1
-            reject = True
+        if not np.isfinite(err) and h < 1e-12:
+            state.t[0], state.h[0] = t, h
+            return NOT_FINITE, i_sample
+        if not err <= 1.0:
+            h = after_rejected(ctl, ctl_state, err, h)
             stats[1] += 1
             continue
-        if err <= 1.0:
-            hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
-            memory[0] = facold
-            reject = False
-            t_new = t_end if last else t + h
-            # dense output over [t, t + h], evaluated before the step's history is committed
-            if i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
-                for i in range(n):
-                    ydiff = ynew[i] - y[i]
-                    bspl = h * k1[i] - ydiff
-                    r1[i] = y[i]
-                    r2[i] = ydiff
-                    r3[i] = bspl
-                    r4[i] = ydiff - h * k7[i] - bspl
-                    r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
-                while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
-                    s = (t_samples[i_sample] - t) / h
-                    s1 = 1.0 - s
-                    for i in range(n):
-                        ys[i] = r1[i] + s * (r2[i] + s1 * (r3[i] + s * (r4[i] + s1 * r5[i])))
-                    sample(t_samples[i_sample], ys, ctx, rows[i_sample])
-                    i_sample += 1
-            commit(t_new, ynew, ctx)
-            stats[0] += 1
-            for i in range(n):
-                y[i] = ynew[i]
-                k1[i] = k7[i]
-            t = t_new
-            h = hnew
-        else:
-            h = h / min(facc1, err ** expo1 / safe)
-            reject = True
-            stats[1] += 1
-    return OK, t, h, i_sample
-
-
-# Embedded estimate of rk4_advance: y_hat = y + h (k1/6 + k2/3 + k3/3 + k5/6), k5 = f(t + h, y_new),
-# satisfies the four order-3 conditions, so y_new - y_hat = h (k4 - k5) / 6 is the local error of
-# a third-order method, O(h^4), and costs nothing: k5 is the next step's k1.
-RK4_ERROR_WEIGHT = 1 / 6
-
-
-@njit(cache=True)
-def rk4_advance(ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
-                rtol, atol, h_max, max_steps, stats):
-    """Same contract as ``dopri5_advance``."""
-    n = y.shape[0]
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    yt = np.empty(n)
-    ynew = np.empty(n)
-    ys = np.empty(n)
-    # PI controller in Hairer's parametrisation, exponent 1/4 for an O(h^4) estimate. A larger beta
-    # rejects fewer steps at the stability limit (beta 0.04: 27 % of steps rejected, 0.08: 17 %), but it
-    # also lowers the error the controller settles at, safe^(1 / (expo1 - beta)), which shrinks
-    # accuracy-limited steps (beta 0.1: 22 % more steps in the elastic-plastic scenes).
-    beta, safe, facc1, facc2 = 0.08, 0.9, 5.0, 0.1
-    expo1 = 0.25 - 0.75 * beta
-    i_sample, facold = _resume(ctx, t, y, k1, memory, start, t_samples, i_sample, rows, stats)
-    steps = 0
-    reject = False
-    while t < t_pause:
-        if steps >= max_steps:
-            return TOO_MANY_STEPS, t, h, i_sample
-        h, last = _step_towards(t, h, t_end, h_max)
-        if h <= 1e-14 * max(1.0, abs(t)):
-            return STEP_TOO_SMALL, t, h, i_sample
-        half = 0.5 * h
-        for i in range(n):
-            yt[i] = y[i] + half * k1[i]
-        rhs(t + half, yt, ctx, k2)
-        for i in range(n):
-            yt[i] = y[i] + half * k2[i]
-        rhs(t + half, yt, ctx, k3)
-        for i in range(n):
-            yt[i] = y[i] + h * k3[i]
-        rhs(t + h, yt, ctx, k4)
-        for i in range(n):
-            ynew[i] = y[i] + h * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]) / 6.0
-        rhs(t + h, ynew, ctx, k5)
-        stats[2] += 4
-        steps += 1
-        err = 0.0
-        for i in range(n):
-            sk = atol[i] + rtol * max(abs(y[i]), abs(ynew[i]))
-            e = h * RK4_ERROR_WEIGHT * (k4[i] - k5[i]) / sk
-            err += e * e
-        err = np.sqrt(err / n)
-        if not np.isfinite(err):
-            if h < 1e-12:
-                return NOT_FINITE, t, h, i_sample
-            h *= 0.1
-            reject = True
-            stats[1] += 1
-            continue
-        if err <= 1.0:
-            hnew, facold = _next_step_size(err, h, facold, reject, beta, expo1, safe, facc1, facc2)
-            memory[0] = facold
-            reject = False
-            t_new = t_end if last else t + h
-            # cubic Hermite dense output from the values and slopes (k1, k5) at both ends, evaluated
-            # before the step's history is committed; its error h^4 |y''''| / 384 is of the order
-            # of the local error the controller allows
-            while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
-                s = (t_samples[i_sample] - t) / h
-                s2 = s * s
-                w_new = 3.0 * s2 - 2.0 * s2 * s
-                w_k1 = h * (s - 2.0 * s2 + s2 * s)
-                w_k5 = h * (s2 * s - s2)
-                for i in range(n):
-                    ys[i] = y[i] + w_new * (ynew[i] - y[i]) + w_k1 * k1[i] + w_k5 * k5[i]
-                sample(t_samples[i_sample], ys, ctx, rows[i_sample])
-                i_sample += 1
-            commit(t_new, ynew, ctx)
-            stats[0] += 1
-            for i in range(n):
-                y[i] = ynew[i]
-                k1[i] = k5[i]
-            t = t_new
-            h = hnew
-        else:
-            h = h / min(facc1, err ** expo1 / safe)
-            reject = True
-            stats[1] += 1
-    return OK, t, h, i_sample
+        h_next = after_accepted(ctl, ctl_state, err, h)
+        t_new = t_end if last else t + h
+        i_sample = _sample_due(ctx, method, state, t, h, t_new, t_samples, i_sample, rows)
+        commit(t_new, y_new, ctx)
+        stats[0] += 1
+        for m in range(n):
+            y[m] = y_new[m]
+            k[0, m] = k[last_stage, m]
+        t = t_new
+        h = h_next
+    state.t[0], state.h[0] = t, h
+    return OK, i_sample
 
 
 class RadauStepper:

@@ -41,37 +41,38 @@ def prescribed_angle(kind, par, t):
 def chain_kinematics(d, t, qm, vm, w):
     """Fill w.theta, w.theta_dot, w.r0, w.T, w.tau, w.gam, w.p, w.p_dot for every beam, parents first."""
     n = d.n_modes
+    bd = d.beams
     rho = w.rho
     rho_p = w.rho_p
     for idx in range(d.order.shape[0]):
         b = d.order[idx]
-        bm = d.beams[b]
+        p_index = bd.p_index[b]
         # T's pattern is fixed by the joints: entries outside it keep a fresh work record's zeros
         w.tau[b, :] = 0.0
         w.gam[b, :] = 0.0
-        if bm.root_kind == CLAMP:
-            th, thd, thdd = prescribed_angle(bm.rot_kind, bm.rot_params, t)
+        if bd.root_kind[b] == CLAMP:
+            th, thd, thdd = prescribed_angle(bd.rot_kind[b], bd.rot_params[b], t)
             w.tau[b, 2] = thd
             w.gam[b, 2] = thdd
         else:
-            k = bm.theta_index
+            k = bd.theta_index[b]
             th, thd = qm[k], vm[k]
             w.T[b, 2, k] = 1.0
         w.theta[b] = th
         w.theta_dot[b] = thd
         for m in range(n):
-            w.T[b, 3 + m, bm.p_index[m]] = 1.0
-            w.p[b, m] = qm[bm.p_index[m]]
-            w.p_dot[b, m] = vm[bm.p_index[m]]
-        if bm.root_kind != HINGE:
-            w.r0[b, 0] = bm.root_at[0]
-            w.r0[b, 1] = bm.root_at[1]
+            w.T[b, 3 + m, p_index[m]] = 1.0
+            w.p[b, m] = qm[p_index[m]]
+            w.p_dot[b, m] = vm[p_index[m]]
+        if bd.root_kind[b] != HINGE:
+            w.r0[b, 0] = bd.root_at[b, 0]
+            w.r0[b, 1] = bd.root_at[b, 1]
             continue
-        j = bm.parent
-        pm = d.beams[j]
+        j = bd.parent[b]
         pj = w.p[j]
         vj = w.p_dot[j]
-        vHv = foreshortened_point(d.level, pm.length, pm.phi1_tip, pm.phi2_tip, pm.H_tip, pj, vj, rho, rho_p)
+        vHv = foreshortened_point(d.level, bd.length[j], bd.phi1_tip[j], bd.phi2_tip[j], bd.H_tip[j], pj, vj,
+                                  rho, rho_p)
         c, s = np.cos(w.theta[j]), np.sin(w.theta[j])
         ax, ay = c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]          # A rho
         w.r0[b, 0] = w.r0[j, 0] + ax
@@ -82,15 +83,15 @@ def chain_kinematics(d, t, qm, vm, w):
             rv1 += rho_p[1, m] * vj[m]
         thdj = w.theta_dot[j]
         # d r0 / d qm = the parent's origin rows + d(A rho) / d theta_parent + A d rho / d p_parent
-        for k in range(pm.n_dense):
-            col = pm.dense_columns[k]
+        for k in range(bd.n_dense[j]):
+            col = bd.dense_columns[j, k]
             w.T[b, 0, col] = w.T[j, 0, col]
             w.T[b, 1, col] = w.T[j, 1, col]
-        if pm.root_kind != CLAMP:
-            w.T[b, 0, pm.theta_index] = -ay
-            w.T[b, 1, pm.theta_index] = ax
+        if bd.root_kind[j] != CLAMP:
+            w.T[b, 0, bd.theta_index[j]] = -ay
+            w.T[b, 1, bd.theta_index[j]] = ax
         for m in range(n):
-            col = pm.p_index[m]
+            col = bd.p_index[j, m]
             w.T[b, 0, col] = c * rho_p[0, m] - s * rho_p[1, m]
             w.T[b, 1, col] = s * rho_p[0, m] + c * rho_p[1, m]
         w.tau[b, 0] = w.tau[j, 0] - ay * w.tau[j, 2]

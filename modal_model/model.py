@@ -11,56 +11,15 @@ from . import integrators, joints, stiffening
 from .equations import rhs
 from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
 from .options import ModalOptions
+from .records import (BEAM_FIELDS, HISTORY_FIELDS, LOAD_FIELDS, WORK_FIELDS, BeamData, History, LoadData,
+                      ModelData, Work, allocate, kernel_records)
 from .outputs import ENERGY_COLUMNS, beam_columns, commit, sample
 from .system import Clamp, Hinge, System
 
 PROBE_LAYERS = 200          # midpoint layers of a probe section: the elastic moment is exact to 1/200^2
 
-ModelData = namedtuple("ModelData", [
-    "beams", "loads", "order", "gravity", "Kaa_inv", "level", "n_dyn", "n_modes", "n_loads", "quasi_static_passes",
-])
-
-_VECTORS = ("Y1", "Y2", "Z11", "Z12", "phi1_tip", "phi2_tip", "dphi2_tip", "phi1_root", "phi2_root", "dphi2_root")
-_MATRICES = ("W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "H_root")
-
-
-def beam_dtype(n, nq, n1, n2, P, nl, N):
-    """One record per beam: every constant the kernels read, so a kernel takes one beam, not sixty arrays."""
-    f8, i8 = np.float64, np.int64
-    fields = [(k, f8) for k in ("length", "m", "E1", "J11", "E", "EI", "sigma_y", "hardening", "cell_dV")]
-    fields += [(k, i8) for k in ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
-                                 "n_probes", "n_layers", "n_dense")]
-    fields += [("root_at", f8, (2,)), ("rot_params", f8, (5,)), ("p_index", i8, (n,)), ("dense_columns", i8, (N,))]
-    fields += [(k, f8, (n,)) for k in _VECTORS] + [(k, f8, (n, n)) for k in _MATRICES] + [("N_sym", f8, (n, n, n))]
-    fields += [("xq", f8, (nq,)), ("wq_mu", f8, (nq,)), ("phi1q", f8, (nq, n)), ("phi2q", f8, (nq, n)),
-               ("Hq", f8, (nq, n, n)), ("cell_dphi1", f8, (n, n1)), ("cell_ddphi2", f8, (n, n1)),
-               ("cell_y", f8, (n2,)), ("probe_x", f8, (P,))]
-    fields += [(k, f8, (P, n)) for k in ("probe_phi1", "probe_phi2", "probe_dphi1", "probe_ddphi2")]
-    fields += [("probe_H", f8, (P, n, n)), ("probe_y", f8, (nl + 2,)), ("probe_layer_w", f8, (nl,))]
-    return np.dtype(fields, align=True)
-
-
-LOAD_DTYPE = np.dtype([("beam", np.int64), ("at_tip", np.int64), ("force", np.float64, (2,)),
-                       ("moment", np.float64), ("ramp", np.float64)], align=True)
-
-
-def work_dtype(nb, n, N, n_alg, n1, nl):
-    nf = 3 + n
-    f8 = np.float64
-    shapes = dict(theta=(nb,), theta_dot=(nb,), r0=(nb, 2), p=(nb, n), p_dot=(nb, n), T=(nb, nf, N), tau=(nb, nf),
-                  gam=(nb, nf), rho=(2,), rho_p=(2, n), point=(2,), point_p=(2, n), Mi=(nf, nf), Qi=(nf,),
-                  MT=(nf, N), Mred=(N, N), Qred=(N,), L=(N, N), acc=(N,), qm=(N,), vm=(N,), residual=(max(n_alg, 1),),
-                  scratch=(8, n), cell_buf=(4, max(n1, 1)), probe_buf=(nl + 2,), vi=(nf,),
-                  solved_t=(1,), solved_y=(2 * (N - n_alg),))
-    return np.dtype([(k, f8, v) for k, v in shapes.items()], align=True)
-
-
-def history_dtype(nb, n1, n2, P, nl, n_alg):
-    f8 = np.float64
-    # a beam's grid as [layer, column]: see plasticity.add_force
-    return np.dtype([("eps_p", f8, (nb, n2, n1)), ("probe_eps_p", f8, (nb, P, nl + 2)), ("plastic_work", f8, (1,)),
-                     ("a_committed", f8, (max(n_alg, 1),))], align=True)
-
+# the records as namedtuples of arrays, for Python; the kernels' context holds the same arrays
+Records = namedtuple("Records", ["data", "hist", "work", "sample_work"])
 
 LEVELS = {"none": stiffening.NONE, "first-order": stiffening.FIRST_ORDER, "full": stiffening.FULL}
 
@@ -103,105 +62,111 @@ def _layout(system: System, opts: ModalOptions, order) -> Layout:
 
 
 def build(system: System, opts: ModalOptions, probes=(0.5,)):
-    """ModelData, an empty history and work record, the Layout and each beam's shape functions."""
+    """The kernels' context (ModelData, History, the right-hand side's and the samples' Work, as the
+    kernels see them), the same records as namedtuples of arrays for Python, the Layout and each
+    beam's shape functions."""
     nb = len(system.beams)
     order = system.order()
     lay = _layout(system, opts, order)
     n = lay.n_axial + lay.n_transverse
     level = LEVELS[opts.stiffening]
     plastic = [bool(bm.plastic and opts.plasticity == "fibre-grid") for bm in system.beams]
-    # arrays sized by the grid option even for an elastic system: the kernels' types then do not
-    # depend on the material, so an elastic and an elasto-plastic scene share one compile; an
-    # elastic beam does no fibre work (n1 = 0 in its record)
-    n1, n2 = opts.grid if opts.plasticity == "fibre-grid" else (1, 1)
+    # an elastic beam does no fibre work (n1 = 0 in its data)
+    n1, n2 = opts.grid if any(plastic) else (1, 1)
     nq = opts.quadrature_points if level == stiffening.FULL else 1
     P, nl = len(probes), PROBE_LAYERS
-    beams = np.zeros(nb, beam_dtype(n, nq, n1, n2, P, nl, lay.n_min))
+    n_alg = lay.n_min - lay.n_dyn
+    sizes = dict(beams=nb, modes=n, coords=lay.n_min, quad=nq, columns=n1, layers=n2, probes=P,
+                 probe_layers=nl, probe_fibres=nl + 2, frame=3 + n, algebraic=max(n_alg, 1),
+                 state=2 * lay.n_dyn, loads=len(system.loads))
+    bd = allocate(BeamData, BEAM_FIELDS, sizes)
     shapes_of = []
     for b, bm in enumerate(system.beams):
-        rec = beams[b]
         l = bm.length
         sh = ShapeFunctions(l, lay.n_axial, lay.n_transverse, opts.axial_family, opts.transverse_family)
         shapes_of.append(sh)
         inv = beam_invariants(bm, sh, opts.quadrature_points)
-        rec["length"], rec["m"], rec["E1"], rec["J11"] = l, inv.m, inv.E1, inv.J11
-        rec["E"], rec["EI"] = bm.youngs_modulus, bm.youngs_modulus * bm.second_moment
-        rec["sigma_y"], rec["hardening"] = bm.yield_stress or 0.0, bm.hardening_modulus
-        rec["plastic"], rec["theta_index"], rec["p_index"] = plastic[b], lay.theta_index[b], lay.p_index[b]
-        rec["n_quad"] = nq if level == stiffening.FULL else 0
-        rec["n1"], rec["n2"] = (n1, n2) if plastic[b] else (0, 0)
-        rec["n_probes"], rec["n_layers"] = P, nl
+        bd.length[b], bd.m[b], bd.E1[b], bd.J11[b] = l, inv.m, inv.E1, inv.J11
+        bd.E[b], bd.EI[b] = bm.youngs_modulus, bm.youngs_modulus * bm.second_moment
+        bd.sigma_y[b], bd.hardening[b] = bm.yield_stress or 0.0, bm.hardening_modulus
+        bd.plastic[b], bd.theta_index[b], bd.p_index[b] = plastic[b], lay.theta_index[b], lay.p_index[b]
+        bd.n_quad[b] = nq if level == stiffening.FULL else 0
+        bd.n1[b], bd.n2[b] = (n1, n2) if plastic[b] else (0, 0)
+        bd.n_probes[b], bd.n_layers[b] = P, nl
         for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip"):
-            rec[k] = getattr(inv, k)
-        rec["N_sym"] = inv.N + inv.N.transpose(1, 0, 2)
+            getattr(bd, k)[b] = getattr(inv, k)
+        bd.N_sym[b] = inv.N + inv.N.transpose(1, 0, 2)
         phi1, _, phi2, dphi2, _ = sh(np.array([0.0, l]))
-        rec["phi1_root"], rec["phi1_tip"] = phi1
-        rec["phi2_root"], rec["phi2_tip"] = phi2
-        rec["dphi2_root"], rec["dphi2_tip"] = dphi2
+        bd.phi1_root[b], bd.phi1_tip[b] = phi1
+        bd.phi2_root[b], bd.phi2_tip[b] = phi2
+        bd.dphi2_root[b], bd.dphi2_tip[b] = dphi2
         if level == stiffening.FULL:
             x, w = gauss_on_beam(l, nq)
-            rec["xq"], rec["wq_mu"] = x, w * bm.mass_per_length
-            rec["phi1q"], _, rec["phi2q"], _, _ = sh(x)
-            rec["Hq"] = sh.foreshortening(x, opts.quadrature_points)
+            bd.xq[b], bd.wq_mu[b] = x, w * bm.mass_per_length
+            bd.phi1q[b], _, bd.phi2q[b], _, _ = sh(x)
+            bd.Hq[b] = sh.foreshortening(x, opts.quadrature_points)
         if plastic[b]:
             _, dphi1, _, _, ddphi2 = sh((np.arange(n1) + 0.5) * l / n1)
-            rec["cell_dphi1"], rec["cell_ddphi2"] = dphi1.T, ddphi2.T
-            rec["cell_y"] = (np.arange(n2) + 0.5) * bm.height / n2 - bm.height / 2
-            rec["cell_dV"] = bm.width * (l / n1) * (bm.height / n2)
+            bd.cell_dphi1[b], bd.cell_ddphi2[b] = dphi1.T, ddphi2.T
+            bd.cell_y[b] = (np.arange(n2) + 0.5) * bm.height / n2 - bm.height / 2
+            bd.cell_dV[b] = bm.width * (l / n1) * (bm.height / n2)
         xp = np.asarray(probes, float) * l
-        rec["probe_x"] = xp
-        rec["probe_phi1"], rec["probe_dphi1"], rec["probe_phi2"], _, rec["probe_ddphi2"] = sh(xp)
-        rec["probe_H"] = sh.foreshortening(xp, opts.quadrature_points)
+        bd.probe_x[b] = xp
+        bd.probe_phi1[b], bd.probe_dphi1[b], bd.probe_phi2[b], _, bd.probe_ddphi2[b] = sh(xp)
+        bd.probe_H[b] = sh.foreshortening(xp, opts.quadrature_points)
         dy = bm.height / nl
-        rec["probe_y"] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
-        rec["probe_layer_w"] = bm.width * dy
+        bd.probe_y[b] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
+        bd.probe_layer_w[b] = bm.width * dy
         j = system.root_joint(b)
-        rec["parent"] = -1
+        bd.parent[b] = -1
         if isinstance(j, Hinge):
-            rec["root_kind"], rec["parent"] = joints.HINGE, j.parent
+            bd.root_kind[b], bd.parent[b] = joints.HINGE, j.parent
         elif isinstance(j, Clamp):
-            rec["root_kind"], rec["root_at"] = joints.CLAMP, j.at
-            rec["rot_kind"], rec["rot_params"] = j.rotation.code(), j.rotation.parameters()
+            bd.root_kind[b], bd.root_at[b] = joints.CLAMP, j.at
+            bd.rot_kind[b], bd.rot_params[b] = j.rotation.code(), j.rotation.parameters()
         else:
-            rec["root_kind"], rec["root_at"] = joints.PIN, j.at
+            bd.root_kind[b], bd.root_at[b] = joints.PIN, j.at
     for b in order:
         # the columns where a hinged beam's origin rows of T can be non-zero: its ancestors' coordinates
-        rec = beams[b]
-        if rec["root_kind"] == joints.HINGE:
-            parent = beams[rec["parent"]]
-            own = list(parent["p_index"]) + ([int(parent["theta_index"])] if parent["theta_index"] >= 0 else [])
-            columns = sorted(set(parent["dense_columns"][:parent["n_dense"]]) | set(own))
-            rec["n_dense"] = len(columns)
-            rec["dense_columns"][:len(columns)] = columns
-    loads = np.zeros(len(system.loads), LOAD_DTYPE)
+        if bd.root_kind[b] == joints.HINGE:
+            parent = bd.parent[b]
+            own = list(bd.p_index[parent]) + ([int(bd.theta_index[parent])] if bd.theta_index[parent] >= 0 else [])
+            columns = sorted(set(bd.dense_columns[parent, :bd.n_dense[parent]]) | set(own))
+            bd.n_dense[b] = len(columns)
+            bd.dense_columns[b, :len(columns)] = columns
+    loads = allocate(LoadData, LOAD_FIELDS, sizes)
     for i, ld in enumerate(system.loads):
-        loads[i] = (ld.beam, int(ld.end == "tip"), ld.force, ld.moment, ld.ramp_time)
-    n_alg = lay.n_min - lay.n_dyn
+        loads.beam[i], loads.at_tip[i], loads.force[i], loads.moment[i], loads.ramp[i] = (
+            ld.beam, int(ld.end == "tip"), ld.force, ld.moment, ld.ramp_time)
     Kaa = np.zeros((n_alg, n_alg))
     for b in range(nb):
         if n_alg:
             idx = lay.p_index[b, :lay.n_axial] - lay.n_dyn
-            Kaa[np.ix_(idx, idx)] = beams[b]["K"][:lay.n_axial, :lay.n_axial]
-    data = ModelData(beams=beams, loads=loads, order=np.asarray(order, np.int64),
-                     gravity=np.asarray(system.gravity, float), Kaa_inv=np.linalg.inv(Kaa) if n_alg else np.zeros((1, 1)),
-                     level=level, n_dyn=lay.n_dyn, n_modes=n, n_loads=len(system.loads),
-                     quasi_static_passes=opts.quasi_static_iterations)
+            Kaa[np.ix_(idx, idx)] = bd.K[b, :lay.n_axial, :lay.n_axial]
     # two work records: the right-hand side and commit use the first, output samples the second, so a
     # sample taken between a step's last stage and its commit leaves that stage's state for commit
-    work = np.zeros(2, work_dtype(nb, n, lay.n_min, n_alg, n1, nl))
-    work["solved_t"] = np.nan
-    hist = np.zeros(1, history_dtype(nb, n1, n2, P, nl, n_alg))
-    return data, hist, work, lay, shapes_of
+    works = tuple(allocate(Work, WORK_FIELDS, sizes) for _ in range(2))
+    for w in works:
+        w.solved_t[0] = np.nan
+    hist = allocate(History, HISTORY_FIELDS, sizes)
+    beams_k, loads_k, hist_k, work_k, sample_work_k = kernel_records(bd, loads, hist, *works)
+    common = dict(order=np.asarray(order, np.int64), gravity=np.asarray(system.gravity, float),
+                  Kaa_inv=np.linalg.inv(Kaa) if n_alg else np.zeros((1, 1)), level=level, n_dyn=lay.n_dyn,
+                  n_modes=n, n_loads=len(system.loads), quasi_static_passes=opts.quasi_static_iterations)
+    ctx = (ModelData(beams=beams_k, loads=loads_k, **common), hist_k, work_k, sample_work_k)
+    arrays = Records(ModelData(beams=bd, loads=loads, **common), hist, *works)
+    return ctx, arrays, lay, shapes_of
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
     """atol for every component of y = [dynamic coordinates, their rates] (see the velocity_atol option)."""
     atol = np.full(2 * lay.n_dyn, opts.atol)
     if opts.velocity_atol == "mode-frequency":
-        for rec in data.beams:
-            modal_mass = np.diag(rec["W11"] + rec["W22"])
-            omega = np.sqrt(np.diag(rec["K"]) / modal_mass)
-            for m, k in enumerate(rec["p_index"]):
+        bd = data.beams
+        for b in range(bd.length.shape[0]):
+            modal_mass = np.diag(bd.W11[b] + bd.W22[b])
+            omega = np.sqrt(np.diag(bd.K[b]) / modal_mass)
+            for m, k in enumerate(bd.p_index[b]):
                 if k < lay.n_dyn:
                     atol[lay.n_dyn + k] = opts.atol * omega[m]
     return atol
@@ -257,34 +222,32 @@ class SimulationFailed(RuntimeError):
 SNAPSHOT_STATIONS = 41       # centre-line points per beam of an elastic beam's snapshot
 
 
-def _snapshot(system: System, opts: ModalOptions, data, hist, work, shapes_of):
+def _snapshot(system: System, opts: ModalOptions, data, hist, w, shapes_of):
     """Centre line and plastic strain of every beam at the state of the last accepted step.
 
     Stations are the beam ends, the plastic cell centres (41 points for an elastic grid-free
     beam) and the probe points; the plastic strain at a station is the largest |eps_p| of the
     cell column that holds it.
     """
-    w, h = work[0], hist[0]
-    level = data.level
+    bd, level = data.beams, data.level
     positions, strains, stations = [], [], []
     for b, bm in enumerate(system.beams):
-        rec = data.beams[b]
         l = bm.length
-        n1 = int(rec["n1"])
+        n1 = int(bd.n1[b])
         x = np.concatenate([[0.0], (np.arange(n1) + 0.5) * l / n1, [l]]) if n1 else np.linspace(0, l, SNAPSHOT_STATIONS)
-        x = np.unique(np.concatenate([x, rec["probe_x"]]))
+        x = np.unique(np.concatenate([x, bd.probe_x[b]]))
         sh = shapes_of[b]
         phi1, _, phi2, _, _ = sh(x)
-        p = w["p"][b]
+        p = w.p[b]
         u1 = x + phi1 @ p
         if level >= stiffening.FIRST_ORDER:
             u1 -= 0.5 * np.einsum("j,aij,i->a", p, sh.foreshortening(x, opts.quadrature_points), p)
         u2 = phi2 @ p
-        c, s = np.cos(w["theta"][b]), np.sin(w["theta"][b])
-        positions.append(np.column_stack([w["r0"][b, 0] + c * u1 - s * u2, w["r0"][b, 1] + s * u1 + c * u2]))
+        c, s = np.cos(w.theta[b]), np.sin(w.theta[b])
+        positions.append(np.column_stack([w.r0[b, 0] + c * u1 - s * u2, w.r0[b, 1] + s * u1 + c * u2]))
         eps = np.zeros(len(x))
         if n1:
-            column = np.abs(h["eps_p"][b, :int(rec["n2"]), :n1]).max(axis=0)
+            column = np.abs(hist.eps_p[b, :int(bd.n2[b]), :n1]).max(axis=0)
             eps = column[np.clip((x / l * n1).astype(int), 0, n1 - 1)]
         strains.append(eps)
         stations.append(x)
@@ -313,41 +276,40 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))
     wall0 = time.perf_counter()
-    data, hist, work, lay, shapes_of = build(system, opts, probes)
-    ctx = (data, hist, work)
+    ctx, arrays, lay, shapes_of = build(system, opts, probes)
     y = initial_state(system, lay)
-    atol = absolute_tolerances(opts, data, lay)
+    atol = absolute_tolerances(opts, arrays.data, lay)
     n_samples = int(np.floor(duration / output_interval + 1e-9)) + 1
     t_samples = np.arange(n_samples) * output_interval
     ncol = beam_columns(len(probes)) * len(system.beams) + len(ENERGY_COLUMNS)
     rows = np.full((n_samples, ncol), np.nan)
     stats = np.zeros(3, np.int64)
     h_max = opts.max_step if opts.max_step > 0 else duration
-    t, h, i_sample, status = 0.0, min(1e-5, output_interval), 0, integrators.OK
+    t, i_sample, status = 0.0, 0, integrators.OK
     commit(0.0, y, ctx)                       # the quasi-static axial state at rest
-    stepper = None
     if opts.integrator == "radau":
         stepper = integrators.RadauStepper(rhs, commit, sample, ctx, 0.0, y, duration, opts.rtol, atol, h_max)
-    explicit_advance = integrators.rk4_advance if opts.integrator == "rk4" else integrators.dopri5_advance
+    else:
+        method, ctl, ctl_state, state = integrators.explicit_integrator(opts.integrator, 0.0, y,
+                                                                        min(1e-5, output_interval))
+        integrators.begin(ctx, state, stats)
     wanted = sorted({float(ts) for ts in snapshot_times if 0.0 <= ts <= duration})
-    # the explicit drivers land exactly on the pictures' instants and the end; the progress pauses
+    # the explicit driver lands exactly on the pictures' instants and the end; the progress pauses
     # between them take the first step past them, so reporting progress does not change the steps
     landings = _without_round_off_twins(wanted + [duration], duration)
     pauses = _without_round_off_twins(list(duration * np.arange(1, chunks + 1) / chunks) + landings, duration)
-    k1, memory, start = np.empty_like(y), np.empty(1), True      # carried between the driver's calls
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     for t_pause in pauses:
         if t_pause <= t:
             continue
         t_end = min(tl for tl in landings if tl >= t_pause - 1e-9 * duration)
         t_pause = min(t_pause, t_end)
-        if stepper is None:
-            status, t, h, i_sample = explicit_advance(
-                ctx, t, y, h, t_pause, t_end, k1, memory, start, t_samples, i_sample, rows,
-                opts.rtol, atol, h_max, 10**8, stats)
-            start = False
+        if opts.integrator == "radau":
+            status, t, _, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, 10**8)
         else:
-            status, t, h, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, 10**8)
+            status, i_sample = integrators.advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples,
+                                                   i_sample, rows, opts.rtol, atol, h_max, 10**8, stats)
+            t = float(state.t[0])
         if progress is not None:
             progress(t, duration)
         if status != integrators.OK:
@@ -355,7 +317,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
         if due:
             wanted = wanted[len(due):]          # Radau steps past a stop: the picture is at its accepted time t
-            positions, strains, stations = _snapshot(system, opts, data, hist, work, shapes_of)
+            positions, strains, stations = _snapshot(system, opts, arrays.data, arrays.hist, arrays.work, shapes_of)
             snaps["t"].append(t)
             snaps["position"].append(positions)
             snaps["eps_p"].append(strains)

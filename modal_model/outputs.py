@@ -20,17 +20,15 @@ def beam_columns(n_probes: int) -> int:
 @njit(cache=True)
 def commit(t, y, ctx):
     """An accepted step: plastic history and its work become the new starting point."""
-    d, hist_array, work_array = ctx
-    hist = hist_array[0]
-    w = work_array[0]
+    d, hist, w, _ = ctx
+    bd = d.beams
     solve_state(d, t, y, hist, w)          # usually the step's last stage, already solved
     for b in range(d.order.shape[0]):
-        bm = d.beams[b]
-        if bm.plastic:
-            work, _, _ = plasticity.grid_state(bm, w.p[b], hist.eps_p[b], w.cell_buf, True)
+        if bd.plastic[b]:
+            work, _, _ = plasticity.grid_state(bd, b, w.p[b], hist.eps_p[b], w.cell_buf, True)
             hist.plastic_work[0] += work
-            for k in range(bm.n_probes):
-                plasticity.probe_section(bm, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
+            for k in range(bd.n_probes[b]):
+                plasticity.probe_section(bd, b, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
     nd = d.n_dyn
     N = w.qm.shape[0]
     for r in range(N - nd):
@@ -40,9 +38,8 @@ def commit(t, y, ctx):
 
 @njit(cache=True)
 def sample(t, y, ctx, row):
-    d, hist_array, work_array = ctx
-    hist = hist_array[0]
-    w = work_array[1]
+    d, hist, _, w = ctx
+    bd = d.beams
     solve_state(d, t, y, hist, w)
     nb = d.order.shape[0]
     rho, rho_p = w.rho, w.rho_p
@@ -53,11 +50,10 @@ def sample(t, y, ctx, row):
     e_pl = hist.plastic_work[0]
     col = 0
     for b in range(nb):
-        bm = d.beams[b]
         p, v = w.p[b], w.p_dot[b]
         th, thd = w.theta[b], w.theta_dot[b]
-        foreshortened_point(d.level, 0.0, bm.phi1_root, bm.phi2_root, bm.H_root, p, v, rho_r, rho_rp)
-        foreshortened_point(d.level, bm.length, bm.phi1_tip, bm.phi2_tip, bm.H_tip, p, v, rho, rho_p)
+        foreshortened_point(d.level, 0.0, bd.phi1_root[b], bd.phi2_root[b], bd.H_root[b], p, v, rho_r, rho_rp)
+        foreshortened_point(d.level, bd.length[b], bd.phi1_tip[b], bd.phi2_tip[b], bd.H_tip[b], p, v, rho, rho_p)
         c1 = rho[0] - rho_r[0]
         c2 = rho[1] - rho_r[1]
         c1d = c2d = 0.0
@@ -69,19 +65,19 @@ def sample(t, y, ctx, row):
         row[col + 1] = thd + (c1 * c2d - c2 * c1d) / cc
         col += 2
         chord = np.sqrt(cc)
-        for k in range(bm.n_probes):
-            x = bm.probe_x[k]
-            foreshortened_point(d.level, x, bm.probe_phi1[k], bm.probe_phi2[k], bm.probe_H[k], p, v, rho, rho_p)
+        for k in range(bd.n_probes[b]):
+            x = bd.probe_x[b, k]
+            foreshortened_point(d.level, x, bd.probe_phi1[b, k], bd.probe_phi2[b, k], bd.probe_H[b, k], p, v, rho, rho_p)
             row[col] = ((rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
-            if bm.plastic:
-                row[col + 1] = plasticity.probe_section(bm, k, p, hist.probe_eps_p[b], False, w.probe_buf)
-                row[col + 2] = w.probe_buf[bm.n_layers]
-                row[col + 3] = w.probe_buf[bm.n_layers + 1]
+            if bd.plastic[b]:
+                row[col + 1] = plasticity.probe_section(bd, b, k, p, hist.probe_eps_p[b], False, w.probe_buf)
+                row[col + 2] = w.probe_buf[bd.n_layers[b]]
+                row[col + 3] = w.probe_buf[bd.n_layers[b] + 1]
             else:
                 kappa = 0.0
                 for m in range(n):
-                    kappa += bm.probe_ddphi2[k, m] * p[m]
-                row[col + 1] = -bm.EI * kappa
+                    kappa += bd.probe_ddphi2[b, k, m] * p[m]
+                row[col + 1] = -bd.EI[b] * kappa
                 row[col + 2] = 0.0
                 row[col + 3] = 0.0
             col += 4
@@ -96,18 +92,18 @@ def sample(t, y, ctx, row):
             for j in range(nf):
                 e_kin += 0.5 * w.vi[i] * w.Mi[i, j] * w.vi[j]
         if d.level == stiffening.FULL:
-            e_grav += full_kinematics.gravity_potential(bm, d.gravity, w.r0[b], th, p)
+            e_grav += full_kinematics.gravity_potential(bd, b, d.gravity, w.r0[b], th, p)
         else:
-            e_grav += floating_frame.gravity_potential(bm, d.gravity, w.r0[b], th, p)
+            e_grav += floating_frame.gravity_potential(bd, b, d.gravity, w.r0[b], th, p)
             if d.level == stiffening.FIRST_ORDER:
-                e_grav += stiffening.gravity_potential_correction(bm, d.gravity, th, p)
-        e_el += elasticity.energy(bm, p)
-        if bm.plastic:
-            work, p_fp, stored = plasticity.grid_state(bm, p, hist.eps_p[b], w.cell_buf, False)
+                e_grav += stiffening.gravity_potential_correction(bd, b, d.gravity, th, p)
+        e_el += elasticity.energy(bd, b, p)
+        if bd.plastic[b]:
+            work, p_fp, stored = plasticity.grid_state(bd, b, p, hist.eps_p[b], w.cell_buf, False)
             e_pl += work
             e_el += stored - p_fp
         if d.n_loads > 0:
-            e_load += loads.potential(bm, b, d.loads, d.level, t, w.r0[b], th, p, rho, rho_p)
+            e_load += loads.potential(bd, b, d.loads, d.level, t, w.r0[b], th, p, rho, rho_p)
     row[col] = e_kin
     row[col + 1] = e_grav
     row[col + 2] = e_el

@@ -33,61 +33,66 @@ def plastic_work(eps_p_old, eps_p_new, sigma_y, H):
 
 
 @njit(cache=True, fastmath=SUMS)
-def column_strains(bm, p, axial, curvature):
-    """Centre-line strain phi1'(x_i) p and curvature phi2''(x_i) p at every cell column i."""
-    for i in range(bm.n1):
+def column_strains(bd, b, p, axial, curvature):
+    """Centre-line strain phi1'(x_i) p and curvature phi2''(x_i) p at every cell column i of beam b."""
+    n1 = bd.n1[b]
+    dphi1, ddphi2 = bd.cell_dphi1[b], bd.cell_ddphi2[b]
+    for i in range(n1):
         axial[i] = 0.0
         curvature[i] = 0.0
     for k in range(p.shape[0]):
         pk = p[k]
-        for i in range(bm.n1):
-            axial[i] += bm.cell_dphi1[k, i] * pk
-            curvature[i] += bm.cell_ddphi2[k, i] * pk
+        for i in range(n1):
+            axial[i] += dphi1[k, i] * pk
+            curvature[i] += ddphi2[k, i] * pk
 
 
 @njit(cache=True, fastmath=SUMS)
-def add_force(bm, p, eps_p_committed, Q, buf):
+def add_force(bd, b, p, eps_p_committed, Q, buf):
     """Q_p += f_p = sum_cells E B^T eps_p dV, with eps_p from the trial return map.
 
     eps_p_committed[j, i] is the cell of layer j (height y_j) and column i; buf holds four rows
     of n1 scratch. A layer's cells run together, one column after another, on vector units.
     """
-    E, sy, H = bm.E, bm.sigma_y, bm.hardening
-    n1 = bm.n1
+    E, sy, H = bd.E[b], bd.sigma_y[b], bd.hardening[b]
+    n1 = bd.n1[b]
+    cell_y, dphi1, ddphi2 = bd.cell_y[b], bd.cell_dphi1[b], bd.cell_ddphi2[b]
     axial, curvature, s0, s1 = buf[0], buf[1], buf[2], buf[3]
-    column_strains(bm, p, axial, curvature)
+    column_strains(bd, b, p, axial, curvature)
     for i in range(n1):
         s0[i] = 0.0
         s1[i] = 0.0
-    for j in range(bm.n2):
-        yj = bm.cell_y[j]
+    for j in range(bd.n2[b]):
+        yj = cell_y[j]
         committed = eps_p_committed[j]
         for i in range(n1):
             ep = return_map(axial[i] - yj * curvature[i], committed[i], E, sy, H)
             s0[i] += ep
             s1[i] += yj * ep
-    w = bm.cell_dV * E
+    w = bd.cell_dV[b] * E
     for k in range(p.shape[0]):
         f = 0.0
         for i in range(n1):
-            f += bm.cell_dphi1[k, i] * s0[i] - bm.cell_ddphi2[k, i] * s1[i]
+            f += dphi1[k, i] * s0[i] - ddphi2[k, i] * s1[i]
         Q[3 + k] += w * f
 
 
 @njit(cache=True, fastmath=SUMS)
-def grid_state(bm, p, eps_p_committed, buf, commit):
+def grid_state(bd, b, p, eps_p_committed, buf, commit):
     """Trial (or, with commit, committed) grid: returns (plastic work increment, p.f_p, 1/2 E eps_p^2 dV sum)."""
-    E, sy, H = bm.E, bm.sigma_y, bm.hardening
-    dV = bm.cell_dV
+    E, sy, H = bd.E[b], bd.sigma_y[b], bd.hardening[b]
+    dV = bd.cell_dV[b]
+    n1 = bd.n1[b]
+    cell_y = bd.cell_y[b]
     work = 0.0
     p_fp = 0.0
     stored = 0.0
     axial, curvature = buf[0], buf[1]
-    column_strains(bm, p, axial, curvature)
-    for j in range(bm.n2):
-        yj = bm.cell_y[j]
+    column_strains(bd, b, p, axial, curvature)
+    for j in range(bd.n2[b]):
+        yj = cell_y[j]
         committed = eps_p_committed[j]
-        for i in range(bm.n1):
+        for i in range(n1):
             eps = axial[i] - yj * curvature[i]
             old = committed[i]
             ep = return_map(eps, old, E, sy, H)
@@ -100,22 +105,24 @@ def grid_state(bm, p, eps_p_committed, buf, commit):
 
 
 @njit(cache=True, fastmath=SUMS)
-def probe_section(bm, k, p, probe_committed, commit, out_eps_p):
-    """Moment M = b int sigma y dy at probe k; out_eps_p receives each probe fibre's plastic strain."""
-    E, sy, H = bm.E, bm.sigma_y, bm.hardening
+def probe_section(bd, b, k, p, probe_committed, commit, out_eps_p):
+    """Moment M = b int sigma y dy at probe k of beam b; out_eps_p receives each probe fibre's plastic strain."""
+    E, sy, H = bd.E[b], bd.sigma_y[b], bd.hardening[b]
+    dphi1, ddphi2 = bd.probe_dphi1[b, k], bd.probe_ddphi2[b, k]
+    probe_y, layer_w = bd.probe_y[b], bd.probe_layer_w[b]
     axial = 0.0
     curvature = 0.0
     for m in range(p.shape[0]):
-        axial += bm.probe_dphi1[k, m] * p[m]
-        curvature += bm.probe_ddphi2[k, m] * p[m]
-    nl = bm.n_layers
+        axial += dphi1[m] * p[m]
+        curvature += ddphi2[m] * p[m]
+    nl = bd.n_layers[b]
     committed = probe_committed[k]
     for j in range(nl + 2):                   # the layers, then the two surface fibres
-        out_eps_p[j] = return_map(axial - bm.probe_y[j] * curvature, committed[j], E, sy, H)
+        out_eps_p[j] = return_map(axial - probe_y[j] * curvature, committed[j], E, sy, H)
     moment = 0.0
     for j in range(nl):
-        y = bm.probe_y[j]
-        moment += bm.probe_layer_w[j] * E * (axial - y * curvature - out_eps_p[j]) * y
+        y = probe_y[j]
+        moment += layer_w[j] * E * (axial - y * curvature - out_eps_p[j]) * y
     if commit:
         for j in range(nl + 2):
             committed[j] = out_eps_p[j]

@@ -17,10 +17,10 @@ NONE, FIRST_ORDER, FULL = 0, 1, 2
 
 
 @njit(cache=True)
-def add_first_order(bm, g, theta, p, theta_dot, M, Q):
+def add_first_order(bd, b, g, theta, p, theta_dot, M, Q):
     c, s = np.cos(theta), np.sin(theta)
     f1 = c * g[0] + s * g[1]
-    C, D = bm.C, bm.D
+    C, D = bd.C[b], bd.D[b]
     n = p.shape[0]
     w2 = theta_dot * theta_dot
     for k in range(n):
@@ -34,7 +34,7 @@ def add_first_order(bm, g, theta, p, theta_dot, M, Q):
         M[3 + k, 0] -= c * pC
         M[3 + k, 1] -= s * pC
         Q[3 + k] -= w2 * Dp + f1 * pC
-    N_sym = bm.N_sym                       # N_ikj + N_kij, symmetric in i, k
+    N_sym = bd.N_sym[b]                    # N_ikj + N_kij, symmetric in i, k
     for i in range(n):
         for k in range(i, n):
             s_ik = 0.0
@@ -46,14 +46,15 @@ def add_first_order(bm, g, theta, p, theta_dot, M, Q):
 
 
 @njit(cache=True)
-def gravity_potential_correction(bm, g, theta, p):
+def gravity_potential_correction(bd, b, g, theta, p):
     """The foreshortening part of -int mu g . r: its gradient is the -f1 C p force."""
     f1 = np.cos(theta) * g[0] + np.sin(theta) * g[1]
     n = p.shape[0]
+    C = bd.C[b]
     pCp = 0.0
     for i in range(n):
         for j in range(n):
-            pCp += p[i] * bm.C[i, j] * p[j]
+            pCp += p[i] * C[i, j] * p[j]
     return 0.5 * f1 * pCp
 
 

@@ -12,10 +12,9 @@ from conftest import PAPER
 
 def mass_and_forces(level, p, theta=0.7, theta_dot=1.3, p_dot=None):
     system = System(beams=(Beam(**PAPER),), joints=(Pin(0),), gravity=(0.3, -9.81))
-    data, hist, work, lay, _ = build(system, ModalOptions(stiffening=level, plasticity="none"))
-    w = work[0]
-    M, Q = np.zeros_like(w["Mi"]), np.zeros_like(w["Qi"])
-    beam_mass_and_forces(data, 0, 0.0, theta, p, theta_dot, p_dot, hist[0], w, M, Q)
+    (data, hist, work, _), arrays, lay, _ = build(system, ModalOptions(stiffening=level, plasticity="none"))
+    M, Q = np.zeros_like(arrays.work.Mi), np.zeros_like(arrays.work.Qi)
+    beam_mass_and_forces(data, 0, 0.0, theta, p, theta_dot, p_dot, hist, work, M, Q)
     return M, Q
 
 

@@ -77,8 +77,8 @@ def test_mode_frequency_velocity_tolerance_scales_by_the_analytic_frequencies():
     from modal_model.model import absolute_tolerances, build
     beam = Beam(**PAPER)
     options = ModalOptions(velocity_atol="mode-frequency", integrator="rk4", atol=1e-9)
-    data, _, _, layout, _ = build(System(beams=(beam,), joints=(Pin(0),)), options)
-    atol = absolute_tolerances(options, data, layout)
+    _, arrays, layout, _ = build(System(beams=(beam,), joints=(Pin(0),)), options)
+    atol = absolute_tolerances(options, arrays.data, layout)
     l, E = beam.length, beam.youngs_modulus
     axial = [(2 * k - 1) * np.pi / (2 * l) * np.sqrt(E / beam.density) for k in (1, 2, 3)]
     bending = [(k * np.pi / l) ** 2 * np.sqrt(E * beam.second_moment / beam.mass_per_length) for k in (1, 2, 3)]

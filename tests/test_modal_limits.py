@@ -13,8 +13,7 @@ from conftest import PAPER, dominant_frequency
 
 def linearised_frequencies(system, opts):
     """Natural frequencies (rad/s) of the model's own right-hand side, linearised by central differences at rest."""
-    data, hist, work, lay, _ = build(system, opts)
-    ctx = (data, hist, work)
+    ctx, _, lay, _ = build(system, opts)
     y0 = initial_state(system, lay)
     commit(0.0, y0, ctx)
     n = len(y0)

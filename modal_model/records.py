@@ -1,0 +1,177 @@
+"""What the compiled kernels read and write: plain arrays, declared in one field table per record.
+
+numba types a plain array by its dtype and number of dimensions, so the sizes below (mode
+count, grid, quadrature points, probes, coordinates, beams, loads) are run-time values and one
+compile of every kernel serves every system. (A record array would carry its sub-array
+shapes in its dtype, and every new shape would compile anew.)
+
+Each table maps a field to its dtype and its shape in named sizes; ``allocate`` makes the
+zero-filled, C-ordered arrays for given sizes as a namedtuple, which Python code reads. The
+kernels get the same arrays as a numba StructRef (``kernel_records``): one pointer per record,
+where a namedtuple of sixty arrays would be passed as some five hundred machine arguments to
+every call and would triple the compile. A beam's data is row ``b`` of every field of
+``BeamData``, so a kernel takes the system's beams and an index.
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+from numba import njit, types
+from numba.experimental import structref
+
+F8, I8 = np.float64, np.int64
+
+_BEAM_SCALARS_F8 = ("length", "m", "E1", "J11", "E", "EI", "sigma_y", "hardening", "cell_dV")
+# root_kind: joints.PIN / CLAMP / HINGE; theta_index: the frame angle's coordinate (-1 for a clamp);
+# plastic: does fibre work; n_quad: full-kinematics Gauss points (0 below full stiffening);
+# n1, n2: plastic cells (0 for an elastic beam); n_dense: how many of dense_columns are used
+_BEAM_SCALARS_I8 = ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
+                    "n_probes", "n_layers", "n_dense")
+_BEAM_VECTORS = ("Y1", "Y2", "Z11", "Z12", "phi1_tip", "phi2_tip", "dphi2_tip", "phi1_root", "phi2_root",
+                 "dphi2_root")
+_BEAM_MATRICES = ("W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "H_root")
+
+BEAM_FIELDS = {
+    **{k: (F8, ("beams",)) for k in _BEAM_SCALARS_F8},
+    **{k: (I8, ("beams",)) for k in _BEAM_SCALARS_I8},
+    "root_at": (F8, ("beams", 2)),
+    "rot_params": (F8, ("beams", 5)),
+    "p_index": (I8, ("beams", "modes")),            # each modal coordinate's place in the coordinates
+    "dense_columns": (I8, ("beams", "coords")),     # where a hinged beam's origin rows of T can be non-zero
+    **{k: (F8, ("beams", "modes")) for k in _BEAM_VECTORS},
+    **{k: (F8, ("beams", "modes", "modes")) for k in _BEAM_MATRICES},
+    "N_sym": (F8, ("beams", "modes", "modes", "modes")),
+    "xq": (F8, ("beams", "quad")),
+    "wq_mu": (F8, ("beams", "quad")),
+    "phi1q": (F8, ("beams", "quad", "modes")),
+    "phi2q": (F8, ("beams", "quad", "modes")),
+    "Hq": (F8, ("beams", "quad", "modes", "modes")),
+    "cell_dphi1": (F8, ("beams", "modes", "columns")),
+    "cell_ddphi2": (F8, ("beams", "modes", "columns")),
+    "cell_y": (F8, ("beams", "layers")),
+    "probe_x": (F8, ("beams", "probes")),
+    "probe_phi1": (F8, ("beams", "probes", "modes")),
+    "probe_phi2": (F8, ("beams", "probes", "modes")),
+    "probe_dphi1": (F8, ("beams", "probes", "modes")),
+    "probe_ddphi2": (F8, ("beams", "probes", "modes")),
+    "probe_H": (F8, ("beams", "probes", "modes", "modes")),
+    "probe_y": (F8, ("beams", "probe_fibres")),     # the section's layers, then its two surfaces
+    "probe_layer_w": (F8, ("beams", "probe_layers")),
+}
+
+LOAD_FIELDS = {
+    "beam": (I8, ("loads",)),
+    "at_tip": (I8, ("loads",)),
+    "force": (F8, ("loads", 2)),
+    "moment": (F8, ("loads",)),
+    "ramp": (F8, ("loads",)),
+}
+
+# the kinematics of every beam at one state, and scratch for the reduced equations
+WORK_FIELDS = {
+    "theta": (F8, ("beams",)),
+    "theta_dot": (F8, ("beams",)),
+    "r0": (F8, ("beams", 2)),
+    "p": (F8, ("beams", "modes")),
+    "p_dot": (F8, ("beams", "modes")),
+    "T": (F8, ("beams", "frame", "coords")),
+    "tau": (F8, ("beams", "frame")),
+    "gam": (F8, ("beams", "frame")),
+    "rho": (F8, (2,)),
+    "rho_p": (F8, (2, "modes")),
+    "point": (F8, (2,)),
+    "point_p": (F8, (2, "modes")),
+    "Mi": (F8, ("frame", "frame")),
+    "Qi": (F8, ("frame",)),
+    "MT": (F8, ("frame", "coords")),
+    "Mred": (F8, ("coords", "coords")),
+    "Qred": (F8, ("coords",)),
+    "L": (F8, ("coords", "coords")),
+    "acc": (F8, ("coords",)),
+    "qm": (F8, ("coords",)),
+    "vm": (F8, ("coords",)),
+    "residual": (F8, ("algebraic",)),
+    "scratch": (F8, (8, "modes")),
+    "cell_buf": (F8, (4, "columns")),
+    "probe_buf": (F8, ("probe_fibres",)),
+    "vi": (F8, ("frame",)),
+    "solved_t": (F8, (1,)),                         # the (t, y) that qm, vm and acc were solved at
+    "solved_y": (F8, ("state",)),
+}
+
+# what an accepted step commits; a beam's grid is [layer, column] (see plasticity.add_force)
+HISTORY_FIELDS = {
+    "eps_p": (F8, ("beams", "layers", "columns")),
+    "probe_eps_p": (F8, ("beams", "probes", "probe_fibres")),
+    "plastic_work": (F8, (1,)),
+    "a_committed": (F8, ("algebraic",)),
+}
+
+BeamData = namedtuple("BeamData", list(BEAM_FIELDS))
+LoadData = namedtuple("LoadData", list(LOAD_FIELDS))
+Work = namedtuple("Work", list(WORK_FIELDS))
+History = namedtuple("History", list(HISTORY_FIELDS))
+
+
+# the StructRef types: module-level classes, so that the on-disk cache can name them
+@structref.register
+class BeamRefType(types.StructRef):
+    pass
+
+
+@structref.register
+class LoadRefType(types.StructRef):
+    pass
+
+
+@structref.register
+class WorkRefType(types.StructRef):
+    pass
+
+
+@structref.register
+class HistoryRefType(types.StructRef):
+    pass
+
+
+class BeamRef(structref.StructRefProxy):
+    pass
+
+
+class LoadRef(structref.StructRefProxy):
+    pass
+
+
+class WorkRef(structref.StructRefProxy):
+    pass
+
+
+class HistoryRef(structref.StructRefProxy):
+    pass
+
+
+for _proxy, _type, _fields in ((BeamRef, BeamRefType, BEAM_FIELDS), (LoadRef, LoadRefType, LOAD_FIELDS),
+                               (WorkRef, WorkRefType, WORK_FIELDS), (HistoryRef, HistoryRefType, HISTORY_FIELDS)):
+    structref.define_proxy(_proxy, _type, list(_fields))
+
+
+@njit(cache=True)
+def _as_structs(beams, loads, hist, work, sample_work):
+    return BeamRef(*beams), LoadRef(*loads), HistoryRef(*hist), WorkRef(*work), WorkRef(*sample_work)
+
+
+def kernel_records(beams: BeamData, loads: LoadData, hist: History, work: Work, sample_work: Work):
+    """The kernels' views of the records: the same arrays (writes show in the namedtuples)."""
+    return _as_structs(beams, loads, hist, work, sample_work)
+
+
+ModelData = namedtuple("ModelData", [
+    "beams", "loads", "order", "gravity", "Kaa_inv", "level", "n_dyn", "n_modes", "n_loads", "quasi_static_passes",
+])
+
+
+def allocate(cls, fields: dict, sizes: dict):
+    """Zero arrays of every field, their named sizes looked up in ``sizes``."""
+    return cls(**{name: np.zeros(tuple(sizes[s] if isinstance(s, str) else s for s in shape), dtype)
+                  for name, (dtype, shape) in fields.items()})

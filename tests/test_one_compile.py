@@ -1,0 +1,46 @@
+"""One compile serves every system: a second system of another shape runs on the kernels compiled
+(or loaded from the cache) for the first, in both models. numba's dispatchers list every signature
+they hold; a new shape that needed a new compile would add one. The kernels checked are those
+Python calls (their callees are compiled into them, or loaded with them from the cache)."""
+import fem_reference as fe
+from fem_reference import corotational, integrator, outputs as fe_outputs, problem
+from modal_model import Beam, Hinge, ModalOptions, Pin, System, integrators, outputs, records, simulate
+
+from conftest import PAPER
+
+MODAL_KERNELS = (integrators.advance, integrators.begin, outputs.commit, records._as_structs)
+FE_KERNELS = (integrator.integrate_steps, corotational.internal_force, problem.beam_residual,
+              fe_outputs.record_outputs)
+
+
+def signatures(kernels):
+    return {k.py_func.__qualname__: len(k.signatures) for k in kernels}
+
+
+def test_modal_kernels_compile_once_for_every_mode_count_grid_probe_set_and_chain():
+    beam = Beam(**PAPER, yield_stress=5e6)
+    simulate(System(beams=(beam,), joints=(Pin(0),)), 0.002, 1e-3,
+             ModalOptions(integrator="rk4", transverse_modes=3, grid=(20, 10)))
+    first = signatures(MODAL_KERNELS)
+    assert all(n >= 1 for n in first.values()), first
+    chain = System(beams=(beam, Beam(**PAPER), beam), joints=(Pin(0), Hinge(0, 1), Hinge(1, 2)))
+    for options, probes in ((ModalOptions(integrator="dopri5", axial="quasi-static", axial_modes=2,
+                                          transverse_modes=7, grid=(8, 4)), (0.25, 0.5)),
+                            (ModalOptions(integrator="rk4", stiffening="full", transverse_modes=2,
+                                          quadrature_points=12, grid=(5, 3)), (0.5, 0.9, 0.1))):
+        res = simulate(chain, 0.002, 1e-3, options, probes=probes)
+        assert res.ok and len(res.t) == 3
+        assert signatures(MODAL_KERNELS) == first
+
+
+def test_fe_kernels_compile_once_for_every_element_and_fibre_count():
+    beam = fe.Beam(**PAPER, yield_stress=5e6)
+    fe.simulate(fe.System(beams=[beam], joints=[fe.Pin(0)]), 2e-4, 1e-4,
+                fe.FEOptions(elements_per_beam=6, fibre_layers=8, dt=1e-4))
+    first = signatures(FE_KERNELS)
+    assert all(n >= 1 for n in first.values()), first
+    chain = fe.System(beams=[beam, fe.Beam(**PAPER), beam], joints=[fe.Pin(0), fe.Hinge(0, 1), fe.Hinge(1, 2)])
+    res = fe.simulate(chain, 2e-4, 1e-4, fe.FEOptions(elements_per_beam=9, fibre_layers=6, section_points=4, dt=1e-4),
+                      probes=(0.3, 0.5))
+    assert res.ok
+    assert signatures(FE_KERNELS) == first
