@@ -62,13 +62,13 @@ def _run(task: Task, queue) -> Outcome:
 
 
 def _compile(scene_paths: list[str], model: str) -> float:
-    """Run each scene for two output samples: compiles (or loads) every kernel shape it needs.
+    """Run each scene for two output samples: compiles (or loads) the model's kernels.
 
-    numba's disk cache has no lock between processes: two processes compiling new shapes of
-    the same function can overwrite each other's entries, and a later load then gets the wrong
-    code (seen as a shape error). So one process per model compiles, in turn, every shape its
-    scenes need, before that model's runs start; the models' kernels live in different files,
-    so the two compiles never share an entry. With a warm cache this costs about a second.
+    Each kernel has one compiled version for every system, so processes that compile it at once
+    write the same cache entry with the same code (numba renames each file into place), which
+    is safe but wasted work on two cores: one process per model compiles first, the two models'
+    compiles side by side, and that model's runs start when its kernels are in the cache. With a
+    warm cache this costs about a second.
     """
     _single_threaded_env()
     from dataclasses import replace
@@ -95,7 +95,7 @@ def cost(task: Task, scene) -> float:
     return c
 
 
-COMPILE_COST = {"fem": 40.0, "modal": 75.0}      # cold compiles, s, measured
+COMPILE_COST = {"fem": 35.0, "modal": 30.0}      # cold compiles, s, measured
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,

@@ -40,11 +40,11 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
 
 
 @njit(cache=True, inline="always")
-def _selected_column(bd, b, i):
-    """Row i >= 2 of beam b's T is the unit row of this column of the reduced coordinates (-1: none)."""
+def _selected_column(theta_column, p_index, i):
+    """Row i >= 2 of a beam's T is the unit row of this column of the reduced coordinates (-1: none)."""
     if i == 2:
-        return -1 if bd.root_kind[b] == CLAMP else bd.theta_index[b]
-    return bd.p_index[b, i - 3]
+        return theta_column
+    return p_index[i - 3]
 
 
 @njit(cache=True)
@@ -56,27 +56,32 @@ def reduced_system(d, t, qm, vm, hist, w):
     (``dense_columns``); the sum is formed block by block, never multiplying by T's zeros.
     """
     chain_kinematics(d, t, qm, vm, w)
-    nf = w.Mi.shape[0]
-    w.Mred[:, :] = 0.0
-    w.Qred[:] = 0.0
-    Mi, Qi, MT = w.Mi, w.Qi, w.MT
+    # fields read once: a StructRef field read in a loop is a load and a reference count each time
+    Mi, Qi, MT, Mred, Qred, gam = w.Mi, w.Qi, w.MT, w.Mred, w.Qred, w.gam
+    theta, theta_dot, p, p_dot, T_all = w.theta, w.theta_dot, w.p, w.p_dot, w.T
     bd = d.beams
+    root_kind, theta_index, p_index_all = bd.root_kind, bd.theta_index, bd.p_index
+    nf = Mi.shape[0]
+    Mred[:, :] = 0.0
+    Qred[:] = 0.0
     for b in range(d.order.shape[0]):
-        beam_mass_and_forces(d, b, t, w.theta[b], w.p[b], w.theta_dot[b], w.p_dot[b], hist, w, Mi, Qi)
+        beam_mass_and_forces(d, b, t, theta[b], p[b], theta_dot[b], p_dot[b], hist, w, Mi, Qi)
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
-            Qi[i] -= Mi[i, 0] * w.gam[b, 0] + Mi[i, 1] * w.gam[b, 1] + Mi[i, 2] * w.gam[b, 2]
+            Qi[i] -= Mi[i, 0] * gam[b, 0] + Mi[i, 1] * gam[b, 1] + Mi[i, 2] * gam[b, 2]
+        theta_column = -1 if root_kind[b] == CLAMP else theta_index[b]
+        p_index = p_index_all[b]
         for i in range(2, nf):
-            r = _selected_column(bd, b, i)
+            r = _selected_column(theta_column, p_index, i)
             if r < 0:
                 continue
-            w.Qred[r] += Qi[i]
+            Qred[r] += Qi[i]
             for j in range(2, nf):
-                c = _selected_column(bd, b, j)
+                c = _selected_column(theta_column, p_index, j)
                 if c >= 0:
-                    w.Mred[r, c] += Mi[i, j]
-        if bd.root_kind[b] != HINGE:
+                    Mred[r, c] += Mi[i, j]
+        if root_kind[b] != HINGE:
             continue
-        T = w.T[b]
+        T = T_all[b]
         nd = bd.n_dense[b]
         dense_columns = bd.dense_columns[b]
         for i in range(nf):                   # MT = M [T_0; T_1] over the dense columns
@@ -85,62 +90,66 @@ def reduced_system(d, t, qm, vm, hist, w):
                 MT[i, k] = Mi[i, 0] * T[0, c] + Mi[i, 1] * T[1, c]
         for k in range(nd):
             c = dense_columns[k]
-            w.Qred[c] += T[0, c] * Qi[0] + T[1, c] * Qi[1]
+            Qred[c] += T[0, c] * Qi[0] + T[1, c] * Qi[1]
             for i in range(2, nf):            # the origin rows against the selected ones, and M's symmetry
-                r = _selected_column(bd, b, i)
+                r = _selected_column(theta_column, p_index, i)
                 if r >= 0:
-                    w.Mred[r, c] += MT[i, k]
-                    w.Mred[c, r] += MT[i, k]
+                    Mred[r, c] += MT[i, k]
+                    Mred[c, r] += MT[i, k]
             for k2 in range(nd):
                 c2 = dense_columns[k2]
-                w.Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
+                Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
 
 
 @njit(cache=True)
 def accelerations(d, t, y, hist, w):
     """Set w.qm, w.vm (all minimal coordinates, quasi-static axial ones solved) and w.acc; False if M is singular."""
     nd = d.n_dyn
-    N = w.qm.shape[0]
+    qm, vm, acc, Mred, Qred, residual = w.qm, w.vm, w.acc, w.Mred, w.Qred, w.residual
+    N = qm.shape[0]
     for i in range(nd):                       # element loops, not slice copies: a slice copy compiles
-        w.qm[i] = y[i]                        # a shape check with its formatted error message
-        w.vm[i] = y[nd + i]
-    w.vm[nd:] = 0.0
+        qm[i] = y[i]                          # a shape check with its formatted error message
+        vm[i] = y[nd + i]
+    vm[nd:] = 0.0
     if N == nd:
-        reduced_system(d, t, w.qm, w.vm, hist, w)
-        return cholesky_solve(w.Mred, w.Qred, w.L, w.acc, N)
+        reduced_system(d, t, qm, vm, hist, w)
+        return cholesky_solve(Mred, Qred, w.L, acc, N)
+    a_committed = hist.a_committed
     for r in range(N - nd):
-        w.qm[nd + r] = hist.a_committed[r]
+        qm[nd + r] = a_committed[r]
     ok = True
     for _ in range(d.quasi_static_passes):
-        reduced_system(d, t, w.qm, w.vm, hist, w)
-        ok = cholesky_solve(w.Mred, w.Qred, w.L, w.acc, nd)
+        reduced_system(d, t, qm, vm, hist, w)
+        ok = cholesky_solve(Mred, Qred, w.L, acc, nd)
         for r in range(nd, N):
-            s = w.Qred[r]
+            s = Qred[r]
             for c in range(nd):
-                s -= w.Mred[r, c] * w.acc[c]
-            w.residual[r - nd] = s
+                s -= Mred[r, c] * acc[c]
+            residual[r - nd] = s
         for r in range(N - nd):
             s = 0.0
             for c in range(N - nd):
-                s += d.Kaa_inv[r, c] * w.residual[c]
-            w.qm[nd + r] += s
-    w.acc[nd:] = 0.0
+                s += d.Kaa_inv[r, c] * residual[c]
+            qm[nd + r] += s
+    acc[nd:] = 0.0
     return ok
 
 
 @njit(cache=True)
 def _remember(w, t, y, ok):
     w.solved_t[0] = t if ok else np.nan
+    solved_y = w.solved_y
     for i in range(y.shape[0]):
-        w.solved_y[i] = y[i]
+        solved_y[i] = y[i]
 
 
 @njit(cache=True)
 def _remembered(w, t, y):
     if w.solved_t[0] != t:
         return False
+    solved_y = w.solved_y
     for i in range(y.shape[0]):
-        if w.solved_y[i] != y[i]:
+        if solved_y[i] != y[i]:
             return False
     return True
 
@@ -159,10 +168,11 @@ def solve_state(d, t, y, hist, w):
     known = _remembered(w, t, y)
     if N == nd:
         if not known:
+            qm, vm = w.qm, w.vm
             for i in range(nd):
-                w.qm[i] = y[i]
-                w.vm[i] = y[nd + i]
-            chain_kinematics(d, t, w.qm, w.vm, w)
+                qm[i] = y[i]
+                vm[i] = y[nd + i]
+            chain_kinematics(d, t, qm, vm, w)
         return
     if not known:
         accelerations(d, t, y, hist, w)
@@ -175,6 +185,7 @@ def rhs(t, y, ctx, out):
     ok = accelerations(d, t, y, hist, w)
     _remember(w, t, y, ok)
     nd = d.n_dyn
+    acc = w.acc
     for i in range(nd):
         out[i] = y[nd + i]
-        out[nd + i] = w.acc[i] if ok else np.nan
+        out[nd + i] = acc[i] if ok else np.nan

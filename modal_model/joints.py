@@ -44,60 +44,64 @@ def chain_kinematics(d, t, qm, vm, w):
     bd = d.beams
     rho = w.rho
     rho_p = w.rho_p
+    # fields read once: a StructRef field read in a loop is a load and a reference count each time
+    T, tau, gam, r0, theta, theta_dot, p, p_dot = w.T, w.tau, w.gam, w.r0, w.theta, w.theta_dot, w.p, w.p_dot
+    root_kind, theta_index, p_index_all = bd.root_kind, bd.theta_index, bd.p_index
     for idx in range(d.order.shape[0]):
         b = d.order[idx]
-        p_index = bd.p_index[b]
+        p_index = p_index_all[b]
         # T's pattern is fixed by the joints: entries outside it keep a fresh work record's zeros
-        w.tau[b, :] = 0.0
-        w.gam[b, :] = 0.0
-        if bd.root_kind[b] == CLAMP:
+        tau[b, :] = 0.0
+        gam[b, :] = 0.0
+        if root_kind[b] == CLAMP:
             th, thd, thdd = prescribed_angle(bd.rot_kind[b], bd.rot_params[b], t)
-            w.tau[b, 2] = thd
-            w.gam[b, 2] = thdd
+            tau[b, 2] = thd
+            gam[b, 2] = thdd
         else:
-            k = bd.theta_index[b]
+            k = theta_index[b]
             th, thd = qm[k], vm[k]
-            w.T[b, 2, k] = 1.0
-        w.theta[b] = th
-        w.theta_dot[b] = thd
+            T[b, 2, k] = 1.0
+        theta[b] = th
+        theta_dot[b] = thd
         for m in range(n):
-            w.T[b, 3 + m, p_index[m]] = 1.0
-            w.p[b, m] = qm[p_index[m]]
-            w.p_dot[b, m] = vm[p_index[m]]
-        if bd.root_kind[b] != HINGE:
-            w.r0[b, 0] = bd.root_at[b, 0]
-            w.r0[b, 1] = bd.root_at[b, 1]
+            T[b, 3 + m, p_index[m]] = 1.0
+            p[b, m] = qm[p_index[m]]
+            p_dot[b, m] = vm[p_index[m]]
+        if root_kind[b] != HINGE:
+            r0[b, 0] = bd.root_at[b, 0]
+            r0[b, 1] = bd.root_at[b, 1]
             continue
         j = bd.parent[b]
-        pj = w.p[j]
-        vj = w.p_dot[j]
+        pj = p[j]
+        vj = p_dot[j]
         vHv = foreshortened_point(d.level, bd.length[j], bd.phi1_tip[j], bd.phi2_tip[j], bd.H_tip[j], pj, vj,
                                   rho, rho_p)
-        c, s = np.cos(w.theta[j]), np.sin(w.theta[j])
+        c, s = np.cos(theta[j]), np.sin(theta[j])
         ax, ay = c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]          # A rho
-        w.r0[b, 0] = w.r0[j, 0] + ax
-        w.r0[b, 1] = w.r0[j, 1] + ay
+        r0[b, 0] = r0[j, 0] + ax
+        r0[b, 1] = r0[j, 1] + ay
         rv0 = rv1 = 0.0
         for m in range(n):
             rv0 += rho_p[0, m] * vj[m]
             rv1 += rho_p[1, m] * vj[m]
-        thdj = w.theta_dot[j]
+        thdj = theta_dot[j]
         # d r0 / d qm = the parent's origin rows + d(A rho) / d theta_parent + A d rho / d p_parent
+        dense_columns = bd.dense_columns[j]
         for k in range(bd.n_dense[j]):
-            col = bd.dense_columns[j, k]
-            w.T[b, 0, col] = w.T[j, 0, col]
-            w.T[b, 1, col] = w.T[j, 1, col]
-        if bd.root_kind[j] != CLAMP:
-            w.T[b, 0, bd.theta_index[j]] = -ay
-            w.T[b, 1, bd.theta_index[j]] = ax
+            col = dense_columns[k]
+            T[b, 0, col] = T[j, 0, col]
+            T[b, 1, col] = T[j, 1, col]
+        if root_kind[j] != CLAMP:
+            T[b, 0, theta_index[j]] = -ay
+            T[b, 1, theta_index[j]] = ax
         for m in range(n):
-            col = bd.p_index[j, m]
-            w.T[b, 0, col] = c * rho_p[0, m] - s * rho_p[1, m]
-            w.T[b, 1, col] = s * rho_p[0, m] + c * rho_p[1, m]
-        w.tau[b, 0] = w.tau[j, 0] - ay * w.tau[j, 2]
-        w.tau[b, 1] = w.tau[j, 1] + ax * w.tau[j, 2]
+            col = p_index_all[j, m]
+            T[b, 0, col] = c * rho_p[0, m] - s * rho_p[1, m]
+            T[b, 1, col] = s * rho_p[0, m] + c * rho_p[1, m]
+        tau[b, 0] = tau[j, 0] - ay * tau[j, 2]
+        tau[b, 1] = tau[j, 1] + ax * tau[j, 2]
         # -theta'^2 A rho + 2 theta' A I~ rho_p p' + A [-p'^T H p' ; 0]
         e1 = -thdj * thdj * rho[0] - 2.0 * thdj * rv1 - vHv
         e2 = -thdj * thdj * rho[1] + 2.0 * thdj * rv0
-        w.gam[b, 0] = w.gam[j, 0] - ay * w.gam[j, 2] + c * e1 - s * e2
-        w.gam[b, 1] = w.gam[j, 1] + ax * w.gam[j, 2] + s * e1 + c * e2
+        gam[b, 0] = gam[j, 0] - ay * gam[j, 2] + c * e1 - s * e2
+        gam[b, 1] = gam[j, 1] + ax * gam[j, 2] + s * e1 + c * e2

@@ -48,6 +48,8 @@ def sample(t, y, ctx, row):
     n = d.n_modes
     e_kin = e_grav = e_el = e_load = 0.0
     e_pl = hist.plastic_work[0]
+    # fields read once: a StructRef field read in a loop is a load and a reference count each time
+    Mi, Qi, T_all, tau_all, vm, v_frame, probe_buf = w.Mi, w.Qi, w.T, w.tau, w.vm, w.vi, w.probe_buf
     col = 0
     for b in range(nb):
         p, v = w.p[b], w.p_dot[b]
@@ -70,9 +72,9 @@ def sample(t, y, ctx, row):
             foreshortened_point(d.level, x, bd.probe_phi1[b, k], bd.probe_phi2[b, k], bd.probe_H[b, k], p, v, rho, rho_p)
             row[col] = ((rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
             if bd.plastic[b]:
-                row[col + 1] = plasticity.probe_section(bd, b, k, p, hist.probe_eps_p[b], False, w.probe_buf)
-                row[col + 2] = w.probe_buf[bd.n_layers[b]]
-                row[col + 3] = w.probe_buf[bd.n_layers[b] + 1]
+                row[col + 1] = plasticity.probe_section(bd, b, k, p, hist.probe_eps_p[b], False, probe_buf)
+                row[col + 2] = probe_buf[bd.n_layers[b]]
+                row[col + 3] = probe_buf[bd.n_layers[b] + 1]
             else:
                 kappa = 0.0
                 for m in range(n):
@@ -81,16 +83,17 @@ def sample(t, y, ctx, row):
                 row[col + 2] = 0.0
                 row[col + 3] = 0.0
             col += 4
-        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, w.Mi, w.Qi, False)
-        nf = w.Mi.shape[0]
+        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, Mi, Qi, False)
+        nf = Mi.shape[0]
+        T, tau = T_all[b], tau_all[b]
         for i in range(nf):
-            vi = w.tau[b, i]
-            for c in range(w.vm.shape[0]):
-                vi += w.T[b, i, c] * w.vm[c]
-            w.vi[i] = vi
+            vi = tau[i]
+            for c in range(vm.shape[0]):
+                vi += T[i, c] * vm[c]
+            v_frame[i] = vi
         for i in range(nf):
             for j in range(nf):
-                e_kin += 0.5 * w.vi[i] * w.Mi[i, j] * w.vi[j]
+                e_kin += 0.5 * v_frame[i] * Mi[i, j] * v_frame[j]
         if d.level == stiffening.FULL:
             e_grav += full_kinematics.gravity_potential(bd, b, d.gravity, w.r0[b], th, p)
         else:
