@@ -16,7 +16,7 @@ def add_mass_and_forces(bd, b, g, theta, p, theta_dot, p_dot, M, Q):
     f1 = c * gx + s * gy                   # f = A^T g
     f2 = -s * gx + c * gy
     Y1, Y2, Z11, Z12 = bd.Y1[b], bd.Y2[b], bd.Z11[b], bd.Z12[b]
-    W11, W12, W21, W22 = bd.W11[b], bd.W12[b], bd.W21[b], bd.W22[b]
+    W_sum, W_skew = bd.W_sum[b], bd.W_skew[b]          # W11 + W22, W12 - W21
     n = p.shape[0]
     m, E1, J11 = bd.m[b], bd.E1[b], bd.J11[b]
     Y1p = Y2p = Y1v = Y2v = Z11p = Z11v = 0.0
@@ -39,8 +39,8 @@ def add_mass_and_forces(bd, b, g, theta, p, theta_dot, p_dot, M, Q):
         M[1, 3 + k] += s * Y1[k] + c * Y2[k]
         mtp = Z12[k]
         for j in range(n):
-            mtp += p[j] * (W12[j, k] - W21[j, k])
-            M[3 + j, 3 + k] += W11[j, k] + W22[j, k]
+            mtp += p[j] * W_skew[j, k]
+            M[3 + j, 3 + k] += W_sum[j, k]
         M[2, 3 + k] += mtp
     for i in range(3):
         for k in range(3, 3 + n):
@@ -56,7 +56,7 @@ def add_mass_and_forces(bd, b, g, theta, p, theta_dot, p_dot, M, Q):
     for k in range(n):
         qk = w2 * Z11[k] + f1 * Y1[k] + f2 * Y2[k]
         for j in range(n):
-            qk += -2.0 * theta_dot * (W21[k, j] - W12[k, j]) * p_dot[j] + w2 * (W11[k, j] + W22[k, j]) * p[j]
+            qk += 2.0 * theta_dot * W_skew[k, j] * p_dot[j] + w2 * W_sum[k, j] * p[j]    # -2 th' (W21 - W12) p
         Q[3 + k] += qk
 
 

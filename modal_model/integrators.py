@@ -36,6 +36,7 @@ from numba import njit
 
 from .equations import rhs
 from .outputs import commit, sample
+from .records import borrowed
 from .step_control import after_accepted, after_rejected, controller_state, pi_controller
 from .tableaux import METHODS
 
@@ -54,13 +55,14 @@ STATUS_TEXT = {
 CONTROLLERS = {"dopri5": pi_controller(error_order=4, beta=0.04), "rk4": pi_controller(error_order=3, beta=0.08)}
 
 # t, h: the time reached and the next step to try; k[0] = f(t, y) (first-same-as-last)
-SolverState = namedtuple("SolverState", ["t", "h", "y", "k", "y_stage", "y_new", "y_dense", "dense_weights"])
+SolverState = namedtuple("SolverState", ["t", "h", "y", "k", "y_stage", "y_new", "y_dense", "dense_weights", "error",
+                                         "zeros"])
 
 
 def solver_state(method, t0: float, y0: np.ndarray, h0: float) -> SolverState:
     n, s = y0.shape[0], method.c.shape[0]
     return SolverState(np.array([t0]), np.array([h0]), y0.copy(), np.zeros((s, n)), np.zeros(n), np.zeros(n),
-                       np.zeros(n), np.zeros(s))
+                       np.zeros(n), np.zeros(s), np.zeros(n), np.zeros(n))
 
 
 def explicit_integrator(name: str, t0: float, y0: np.ndarray, h0: float):
@@ -85,38 +87,44 @@ def _step_towards(t, h, t_end, h_max):
 
 
 @njit(cache=True)
-def _combine(y, k, stages, weights, factor, divisor, h, m):
-    """Component m of y + (h factor) (sum of weights k[stages], in order) / divisor."""
-    acc = 0.0
-    for q in range(stages.shape[0]):
+def _combine(y, k, stages, weights, factor, divisor, h, out):
+    """out = y + (h factor) (sum of weights k[stages], in the listed order) / divisor, component-wise."""
+    n = out.shape[0]
+    for m in range(n):
+        out[m] = 0.0
+    for q in range(stages.shape[0]):         # slope by slope, each a contiguous row of k
         j = stages[q]
         if j < 0:
             break
-        acc += weights[q] * k[j, m]
-    return y + h * factor * acc / divisor
+        w = weights[q]
+        for m in range(n):
+            out[m] += w * k[j, m]
+    hf = h * factor
+    for m in range(n):
+        out[m] = y[m] + hf * out[m] / divisor
 
 
 @njit(cache=True)
 def _sample_due(ctx, method, state, t, h, t_new, t_samples, i_sample, rows):
     """Dense output at the output times in (t, t_new], before the step is committed."""
-    k, s = state.k, method.c.shape[0]
-    n = state.y.shape[0]
-    degree = method.dense.shape[1]
+    y, k, y_dense, weights, dense = borrowed((state.y, state.k, state.y_dense, state.dense_weights, method.dense))
+    s, degree = dense.shape
+    n = y.shape[0]
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
         theta = (t_samples[i_sample] - t) / h
         for j in range(s):
             w = 0.0
             power = theta
             for p in range(degree):
-                w += method.dense[j, p] * power
+                w += dense[j, p] * power
                 power *= theta
-            state.dense_weights[j] = w
+            weights[j] = w
         for m in range(n):
             acc = 0.0
             for j in range(s):
-                acc += state.dense_weights[j] * k[j, m]
-            state.y_dense[m] = state.y[m] + h * acc
-        sample(t_samples[i_sample], state.y_dense, ctx, rows[i_sample])
+                acc += weights[j] * k[j, m]
+            y_dense[m] = y[m] + h * acc
+        sample(t_samples[i_sample], y_dense, ctx, rows[i_sample])
         i_sample += 1
     return i_sample
 
@@ -132,9 +140,15 @@ def advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sam
     rhs evaluations], accumulated in place. ``state`` and ``ctl_state`` carry everything from
     one call to the next.
     """
-    y, k, y_new = state.y, state.k, state.y_new
+    # borrowed for the call: the stages' views of them then update no reference counts
+    y, k, y_new, y_stage, error, zeros, atol = borrowed((state.y, state.k, state.y_new, state.y_stage, state.error,
+                                                         state.zeros, atol))
+    c, row_stages, row_weights, row_factor, row_divisor, error_stages, error_weights = borrowed((
+        method.c, method.row_stages, method.row_weights, method.row_factor, method.row_divisor, method.error_stages,
+        method.error_weights))
+    error_factor, error_divisor = method.error_factor[0], method.error_divisor[0]
     n = y.shape[0]
-    s = method.c.shape[0]
+    s = c.shape[0]
     last_stage = s - 1
     t, h = state.t[0], state.h[0]
     while i_sample < t_samples.shape[0] and t_samples[i_sample] <= t:
@@ -150,18 +164,16 @@ def advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sam
             state.t[0], state.h[0] = t, h
             return STEP_TOO_SMALL, i_sample
         for i in range(1, s):
-            target = y_new if i == last_stage else state.y_stage
-            for m in range(n):
-                target[m] = _combine(y[m], k, method.row_stages[i], method.row_weights[i], method.row_factor[i],
-                                     method.row_divisor[i], h, m)
-            rhs(t + method.c[i] * h, target, ctx, k[i])
+            target = y_new if i == last_stage else y_stage
+            _combine(y, k, row_stages[i], row_weights[i], row_factor[i], row_divisor[i], h, target)
+            rhs(t + c[i] * h, target, ctx, k[i])
         stats[2] += s - 1
         steps += 1
+        _combine(zeros, k, error_stages, error_weights, error_factor, error_divisor, h, error)
         err = 0.0
         for m in range(n):
             sk = atol[m] + rtol * max(abs(y[m]), abs(y_new[m]))
-            e = _combine(0.0, k, method.error_stages, method.error_weights, method.error_factor[0],
-                         method.error_divisor[0], h, m) / sk
+            e = error[m] / sk
             err += e * e
         err = np.sqrt(err / n)
         if not np.isfinite(err) and h < 1e-12:

@@ -93,8 +93,9 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         bd.n_quad[b] = nq if level == stiffening.FULL else 0
         bd.n1[b], bd.n2[b] = (n1, n2) if plastic[b] else (0, 0)
         bd.n_probes[b], bd.n_layers[b] = P, nl
-        for k in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W21", "W22", "C", "D", "K", "H_tip"):
+        for k in ("Y1", "Y2", "Z11", "Z12", "C", "D", "K", "H_tip"):
             getattr(bd, k)[b] = getattr(inv, k)
+        bd.W_sum[b], bd.W_skew[b] = inv.W11 + inv.W22, inv.W12 - inv.W21
         bd.N_sym[b] = inv.N + inv.N.transpose(1, 0, 2)
         phi1, _, phi2, dphi2, _ = sh(np.array([0.0, l]))
         bd.phi1_root[b], bd.phi1_tip[b] = phi1
@@ -149,13 +150,11 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     for w in works:
         w.solved_t[0] = np.nan
     hist = allocate(History, HISTORY_FIELDS, sizes)
-    beams_k, loads_k, hist_k, work_k, sample_work_k = kernel_records(bd, loads, hist, *works)
-    common = dict(order=np.asarray(order, np.int64), gravity=np.asarray(system.gravity, float),
-                  Kaa_inv=np.linalg.inv(Kaa) if n_alg else np.zeros((1, 1)), level=level, n_dyn=lay.n_dyn,
-                  n_modes=n, n_loads=len(system.loads), quasi_static_passes=opts.quasi_static_iterations)
-    ctx = (ModelData(beams=beams_k, loads=loads_k, **common), hist_k, work_k, sample_work_k)
-    arrays = Records(ModelData(beams=bd, loads=loads, **common), hist, *works)
-    return ctx, arrays, lay, shapes_of
+    data = ModelData(beams=bd, loads=loads, order=np.asarray(order, np.int64),
+                     gravity=np.asarray(system.gravity, float), Kaa_inv=np.linalg.inv(Kaa) if n_alg else np.zeros((1, 1)),
+                     level=level, n_dyn=lay.n_dyn, n_modes=n, n_loads=len(system.loads),
+                     quasi_static_passes=opts.quasi_static_iterations)
+    return kernel_records(data, hist, *works), Records(data, hist, *works), lay, shapes_of
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
@@ -164,7 +163,7 @@ def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
     if opts.velocity_atol == "mode-frequency":
         bd = data.beams
         for b in range(bd.length.shape[0]):
-            modal_mass = np.diag(bd.W11[b] + bd.W22[b])
+            modal_mass = np.diag(bd.W_sum[b])
             omega = np.sqrt(np.diag(bd.K[b]) / modal_mass)
             for m, k in enumerate(bd.p_index[b]):
                 if k < lay.n_dyn:

@@ -9,8 +9,11 @@ Each table maps a field to its dtype and its shape in named sizes; ``allocate`` 
 zero-filled, C-ordered arrays for given sizes as a namedtuple, which Python code reads. The
 kernels get the same arrays as a numba StructRef (``kernel_records``): one pointer per record,
 where a namedtuple of sixty arrays would be passed as some five hundred machine arguments to
-every call and would triple the compile. A beam's data is row ``b`` of every field of
-``BeamData``, so a kernel takes the system's beams and an index.
+every call and would triple the compile. The StructRef holds the namedtuple, which keeps the
+arrays alive, and views of them that carry no reference count: reading a field in a kernel
+then costs a load, not the two atomic counter updates an owned array would (about as much
+again as the modal right-hand side's own arithmetic). A beam's data is row ``b`` of every field
+of ``BeamData``, so a kernel takes the system's beams and an index.
 """
 from __future__ import annotations
 
@@ -19,6 +22,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, types
 from numba.experimental import structref
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 F8, I8 = np.float64, np.int64
 
@@ -30,7 +35,8 @@ _BEAM_SCALARS_I8 = ("root_kind", "parent", "rot_kind", "theta_index", "plastic",
                     "n_probes", "n_layers", "n_dense")
 _BEAM_VECTORS = ("Y1", "Y2", "Z11", "Z12", "phi1_tip", "phi2_tip", "dphi2_tip", "phi1_root", "phi2_root",
                  "dphi2_root")
-_BEAM_MATRICES = ("W11", "W12", "W21", "W22", "C", "D", "K", "H_tip", "H_root")
+# W_sum = W11 + W22 (the modal mass), W_skew = W12 - W21 (the Coriolis coupling), formed once
+_BEAM_MATRICES = ("W_sum", "W_skew", "C", "D", "K", "H_tip", "H_root")
 
 BEAM_FIELDS = {
     **{k: (F8, ("beams",)) for k in _BEAM_SCALARS_F8},
@@ -108,13 +114,27 @@ HISTORY_FIELDS = {
     "a_committed": (F8, ("algebraic",)),
 }
 
+# the system as a whole; level: stiffening.NONE / FIRST_ORDER / FULL, n_dyn: the integrated coordinates
+SYSTEM_FIELDS = {
+    "order": (I8, ("beams",)),                      # parents before children
+    "gravity": (F8, (2,)),
+    "Kaa_inv": (F8, ("algebraic", "algebraic")),    # inverse axial stiffness of quasi-static axial modes
+}
+SYSTEM_SCALARS = ("level", "n_dyn", "n_modes", "n_loads", "quasi_static_passes")
+
 BeamData = namedtuple("BeamData", list(BEAM_FIELDS))
+SystemArrays = namedtuple("SystemArrays", list(SYSTEM_FIELDS))
 LoadData = namedtuple("LoadData", list(LOAD_FIELDS))
 Work = namedtuple("Work", list(WORK_FIELDS))
 History = namedtuple("History", list(HISTORY_FIELDS))
 
 
 # the StructRef types: module-level classes, so that the on-disk cache can name them
+@structref.register
+class ModelRefType(types.StructRef):
+    pass
+
+
 @structref.register
 class BeamRefType(types.StructRef):
     pass
@@ -132,6 +152,10 @@ class WorkRefType(types.StructRef):
 
 @structref.register
 class HistoryRefType(types.StructRef):
+    pass
+
+
+class ModelRef(structref.StructRefProxy):
     pass
 
 
@@ -153,22 +177,44 @@ class HistoryRef(structref.StructRefProxy):
 
 for _proxy, _type, _fields in ((BeamRef, BeamRefType, BEAM_FIELDS), (LoadRef, LoadRefType, LOAD_FIELDS),
                                (WorkRef, WorkRefType, WORK_FIELDS), (HistoryRef, HistoryRefType, HISTORY_FIELDS)):
-    structref.define_proxy(_proxy, _type, list(_fields))
+    structref.define_proxy(_proxy, _type, ["owner"] + list(_fields))
+structref.define_proxy(ModelRef, ModelRefType, ["owner"] + list(SYSTEM_FIELDS) + ["beams", "loads"] + list(SYSTEM_SCALARS))
+
+
+@intrinsic
+def borrowed(typingctx, arrays):
+    """The arrays of a tuple as views without a reference count, for as long as their owner lives:
+    the record that holds them, or the caller that passed them."""
+    def codegen(context, builder, signature, args):
+        views = []
+        for i, array_type in enumerate(signature.args[0]):
+            source = make_array(array_type)(context, builder, value=builder.extract_value(args[0], i))
+            view = make_array(array_type)(context, builder)
+            populate_array(view, data=source.data, shape=source.shape, strides=source.strides,
+                           itemsize=source.itemsize, meminfo=None)
+            views.append(view._getvalue())
+        return context.make_tuple(builder, signature.return_type, views)
+    return types.BaseTuple.from_types(list(arrays))(arrays), codegen
 
 
 @njit(cache=True)
-def _as_structs(beams, loads, hist, work, sample_work):
-    return BeamRef(*beams), LoadRef(*loads), HistoryRef(*hist), WorkRef(*work), WorkRef(*sample_work)
+def _as_structs(system, scalars, beams, loads, hist, work, sample_work):
+    model = ModelRef(system, *borrowed(system), BeamRef(beams, *borrowed(beams)), LoadRef(loads, *borrowed(loads)),
+                     *scalars)
+    return model, HistoryRef(hist, *borrowed(hist)), WorkRef(work, *borrowed(work)), \
+        WorkRef(sample_work, *borrowed(sample_work))
 
 
-def kernel_records(beams: BeamData, loads: LoadData, hist: History, work: Work, sample_work: Work):
-    """The kernels' views of the records: the same arrays (writes show in the namedtuples)."""
-    return _as_structs(beams, loads, hist, work, sample_work)
+# the Python side's view of the system: the same fields as the kernels' ModelRef
+ModelData = namedtuple("ModelData", ["beams", "loads"] + list(SYSTEM_FIELDS) + list(SYSTEM_SCALARS))
 
 
-ModelData = namedtuple("ModelData", [
-    "beams", "loads", "order", "gravity", "Kaa_inv", "level", "n_dyn", "n_modes", "n_loads", "quasi_static_passes",
-])
+def kernel_records(data: ModelData, hist: History, work: Work, sample_work: Work):
+    """The kernels' context (model, history, the right-hand side's and the samples' work), as
+    StructRefs over the same arrays: a kernel's writes show in the namedtuples."""
+    system = SystemArrays(*(getattr(data, k) for k in SYSTEM_FIELDS))
+    scalars = tuple(int(getattr(data, k)) for k in SYSTEM_SCALARS)
+    return _as_structs(system, scalars, data.beams, data.loads, hist, work, sample_work)
 
 
 def allocate(cls, fields: dict, sizes: dict):
