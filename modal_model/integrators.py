@@ -78,7 +78,7 @@ def begin(ctx, state, stats):
     stats[2] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step_towards(t, h, t_end, h_max):
     """The step to try from t, and whether it lands on t_end (stretched by up to 1% to do so)."""
     h = min(h, h_max)
@@ -86,7 +86,7 @@ def _step_towards(t, h, t_end, h_max):
     return (t_end - t if last else h), last
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _combine(y, k, stages, weights, factor, divisor, h, out):
     """out = y + (h factor) (sum of weights k[stages], in the listed order) / divisor, component-wise."""
     n = out.shape[0]
@@ -100,8 +100,12 @@ def _combine(y, k, stages, weights, factor, divisor, h, out):
         for m in range(n):
             out[m] += w * k[j, m]
     hf = h * factor
-    for m in range(n):
-        out[m] = y[m] + hf * out[m] / divisor
+    if divisor == 1.0:                       # x / 1 is x: the same numbers without n divisions
+        for m in range(n):
+            out[m] = y[m] + hf * out[m]
+    else:
+        for m in range(n):
+            out[m] = y[m] + hf * out[m] / divisor
 
 
 @njit(cache=True)
@@ -185,7 +189,8 @@ def advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sam
             continue
         h_next = after_accepted(ctl, ctl_state, err, h)
         t_new = t_end if last else t + h
-        i_sample = _sample_due(ctx, method, state, t, h, t_new, t_samples, i_sample, rows)
+        if i_sample < t_samples.shape[0] and t_samples[i_sample] <= t_new:
+            i_sample = _sample_due(ctx, method, state, t, h, t_new, t_samples, i_sample, rows)
         commit(t_new, y_new, ctx)
         stats[0] += 1
         for m in range(n):

@@ -22,7 +22,7 @@ def controller_state() -> ControllerState:
     return ControllerState(np.array([1e-4]), np.zeros(1, np.bool_))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def after_accepted(ctl, state, err, h):
     """The next step after an accepted one of size h with error ratio err; no growth right after a rejection."""
     fac = max(ctl.max_growth, min(ctl.max_shrink, err ** ctl.exponent / state.error_ratio[0] ** ctl.beta / ctl.safety))
@@ -34,7 +34,7 @@ def after_accepted(ctl, state, err, h):
     return h_next
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def after_rejected(ctl, state, err, h):
     """The retry after a step of size h was rejected with error ratio err (> 1, or not finite)."""
     state.rejected[0] = True

@@ -2,6 +2,9 @@
 (or loaded from the cache) for the first, in both models. numba's dispatchers list every signature
 they hold; a new shape that needed a new compile would add one. The kernels checked are those
 Python calls (their callees are compiled into them, or loaded with them from the cache)."""
+import numpy as np
+import pytest
+
 import fem_reference as fe
 from fem_reference import corotational, integrator, outputs as fe_outputs, problem
 from modal_model import Beam, Hinge, ModalOptions, Pin, System, integrators, outputs, records, simulate
@@ -44,3 +47,41 @@ def test_fe_kernels_compile_once_for_every_element_and_fibre_count():
                       probes=(0.3, 0.5))
     assert res.ok
     assert signatures(FE_KERNELS) == first
+
+
+CONCURRENT_RUN = r"""
+import sys
+import numpy as np
+from modal_model import Beam, Hinge, ModalOptions, Pin, System, simulate
+beams, modes = int(sys.argv[1]), int(sys.argv[2])
+beam = Beam(1.0, 0.004, 0.004, 2.1e11, 7800.0, yield_stress=5e6)
+system = System(beams=(beam,) * beams, joints=(Pin(0),) + tuple(Hinge(i, i + 1) for i in range(beams - 1)))
+res = simulate(system, 0.01, 1e-3, ModalOptions(integrator="rk4", transverse_modes=modes, grid=(10, 4)))
+np.save(sys.argv[3], np.column_stack([res.series[k] for k in sorted(res.series)]))
+"""
+
+
+@pytest.mark.slow
+def test_processes_compiling_into_one_empty_cache_at_once_all_get_the_right_code(tmp_path):
+    """Three processes of different shapes fill an empty numba cache at the same time, then three more
+    load it: every run succeeds and gives the same series as a run in a cache of its own."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "shared-cache")}
+    shapes = [(1, 3), (2, 5), (3, 2)]
+
+    def launch(tag, cache_env):
+        return [subprocess.Popen([sys.executable, "-c", CONCURRENT_RUN, str(b), str(m), str(tmp_path / f"{tag}{i}.npy")],
+                                 env=cache_env) for i, (b, m) in enumerate(shapes)]
+
+    for tag in ("fill", "load"):
+        assert [p.wait() for p in launch(tag, env)] == [0, 0, 0]
+    alone = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "own-cache")}
+    for i, (b, m) in enumerate(shapes):
+        assert subprocess.run([sys.executable, "-c", CONCURRENT_RUN, str(b), str(m), str(tmp_path / f"alone{i}.npy")],
+                              env=alone).returncode == 0
+        reference = np.load(tmp_path / f"alone{i}.npy")
+        for tag in ("fill", "load"):
+            np.testing.assert_array_equal(np.load(tmp_path / f"{tag}{i}.npy"), reference)
