@@ -101,7 +101,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     presc_dofs = np.array([dof for dof, _ in model.prescribed], dtype=np.int64)
     patterns = np.array([pat for _, pat in model.load_patterns]).reshape(-1, model.ndof)
     f_ext_base = np.zeros(model.ndof)
-    now = State(q, v, qdd, a)
+    current = State(q, v, qdd, a)
     trial = State(np.empty_like(q), np.empty_like(v), np.empty_like(qdd), np.empty_like(a))
     work = newton_work(model.band, model.ndof, model.free.size)
     work.f_res[:] = f_res
@@ -123,7 +123,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
         t_ends = t_start + h * np.arange(1, count + 1)
         factors, presc = step_inputs(t_ends)
         loads = StepLoads(f_ext_base, patterns, factors, presc_dofs, presc)
-        return integrate_steps(problem.pdata, model.free, scheme, newton, now, trial, loads, t_start, h, count,
+        return integrate_steps(problem.pdata, model.free, scheme, newton, current, trial, loads, t_start, h, count,
                                record_every, step_offset, work, counters)
 
     def record(t):

@@ -156,9 +156,9 @@ def newton_step(data, free, scheme, newton, h, start, end, f_ext, presc_dofs, pr
 
 
 @njit(cache=True)
-def integrate_steps(data, free, scheme, newton, now, trial, loads, t0, h, n_steps, record_every, step_offset,
+def integrate_steps(data, free, scheme, newton, current, trial, loads, t0, h, n_steps, record_every, step_offset,
                     work, counters):
-    """n_steps steps of size h from the State ``now``, advanced in place (``trial`` is scratch).
+    """n_steps steps of size h from the State ``current``, advanced in place (``trial`` is scratch).
 
     After each converged step `accept(data, q, v)` commits the problem's history, and every
     record_every steps (counted from step_offset; 0: never) `record(data, q, v, qdd, t,
@@ -167,8 +167,8 @@ def integrate_steps(data, free, scheme, newton, now, trial, loads, t0, h, n_step
     load plus reaction), accumulates in counters.external_work.
     Returns the number of steps completed (< n_steps when Newton failed).
     """
-    n = now.q.size
-    q, v, qdd, a = now.q, now.v, now.qdd, now.a
+    n = current.q.size
+    q, v, qdd, a = current.q, current.v, current.qdd, current.a
     f_ext, power_new, power_prev, f_res = work.f_ext, work.power_new, work.power_prev, work.f_res
     presc_dofs = loads.prescribed_dofs
     nl = loads.patterns.shape[0]
@@ -179,7 +179,7 @@ def integrate_steps(data, free, scheme, newton, now, trial, loads, t0, h, n_step
             fac = loads.factors[s, l]
             for i in range(n):
                 f_ext[i] += fac * loads.patterns[l, i]
-        code, its, rn = newton_step(data, free, scheme, newton, h, now, trial, f_ext, presc_dofs,
+        code, its, rn = newton_step(data, free, scheme, newton, h, current, trial, f_ext, presc_dofs,
                                     loads.prescribed[s, 0], loads.prescribed[s, 1], loads.prescribed[s, 2], work)
         counters.newton_iterations[0] += its
         counters.last_residual[0] = rn

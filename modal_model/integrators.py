@@ -88,24 +88,26 @@ def _step_towards(t, h, t_end, h_max):
 
 @njit(cache=True, inline="always")
 def _combine(y, k, stages, weights, factor, divisor, h, out):
-    """out = y + (h factor) (sum of weights k[stages], in the listed order) / divisor, component-wise."""
+    """out = y + (h factor) (sum of weights k[stages], in the listed order) / divisor, component-wise,
+    slope by slope over contiguous rows of k (a row has at least one slope)."""
+    terms = 0
+    while terms < stages.shape[0] and stages[terms] >= 0:
+        terms += 1
     n = out.shape[0]
-    for m in range(n):
-        out[m] = 0.0
-    for q in range(stages.shape[0]):         # slope by slope, each a contiguous row of k
-        j = stages[q]
-        if j < 0:
-            break
-        w = weights[q]
+    last = terms - 1
+    if last > 0:
+        j, w = stages[0], weights[0]
         for m in range(n):
-            out[m] += w * k[j, m]
+            out[m] = w * k[j, m]
+        for q in range(1, last):
+            j, w = stages[q], weights[q]
+            for m in range(n):
+                out[m] += w * k[j, m]
     hf = h * factor
-    if divisor == 1.0:                       # x / 1 is x: the same numbers without n divisions
-        for m in range(n):
-            out[m] = y[m] + hf * out[m]
-    else:
-        for m in range(n):
-            out[m] = y[m] + hf * out[m] / divisor
+    j, w = stages[last], weights[last]
+    for m in range(n):                       # the branches are the same for every m: hoisted by LLVM
+        acc = w * k[j, m] if last == 0 else out[m] + w * k[j, m]
+        out[m] = y[m] + (hf * acc if divisor == 1.0 else hf * acc / divisor)    # x / 1 is x
 
 
 @njit(cache=True)

@@ -332,3 +332,16 @@ def test_extra_probes_follow_the_modal_naming_and_agree_with_nodes():
     assert np.max(np.abs(res.series["w_at_0.2625_1"] - res.series["w_at_0.25_1"])) < \
         0.2 * np.max(np.abs(res.series["w_at_0.25_1"]))
     assert np.max(np.abs(res.series["eps_p_bot_at_0.25_1"])) > 0
+
+
+def test_progress_reports_change_nothing_in_the_answer():
+    """A run that reports its progress, over several compiled chunks, gives the series of one that does not."""
+    system = System([Beam(**STEEL, yield_stress=5e6)], [Pin(0)])
+    options = FEOptions(elements_per_beam=6, fibre_layers=8, keep_snapshots=False)
+    seen = []
+    with_progress = simulate(system, 0.45, 1e-3, options, progress=lambda t, t_end: seen.append((t, t_end)))
+    quiet = simulate(system, 0.45, 1e-3, options)
+    assert with_progress.ok and seen[-1] == pytest.approx((0.45, 0.45))
+    assert with_progress.stats["steps"] == 4500          # three chunks of at most 2000 steps
+    for name, series in quiet.series.items():
+        np.testing.assert_array_equal(with_progress.series[name], series, err_msg=name)
