@@ -64,7 +64,8 @@ np.save(sys.argv[3], np.column_stack([res.series[k] for k in sorted(res.series)]
 @pytest.mark.slow
 def test_processes_compiling_into_one_empty_cache_at_once_all_get_the_right_code(tmp_path):
     """Three processes of different shapes fill an empty numba cache at the same time, then three more
-    load it: every run succeeds and gives the same series as a run in a cache of its own."""
+    load it: every run succeeds and gives the series of a run in a cache of its own (wrong code loaded
+    from a damaged cache would fail or part by far more than round-off)."""
     import os
     import subprocess
     import sys
@@ -83,5 +84,8 @@ def test_processes_compiling_into_one_empty_cache_at_once_all_get_the_right_code
         assert subprocess.run([sys.executable, "-c", CONCURRENT_RUN, str(b), str(m), str(tmp_path / f"alone{i}.npy")],
                               env=alone).returncode == 0
         reference = np.load(tmp_path / f"alone{i}.npy")
+        # to round-off: the output kernels' vectorised sums (the probe moment's 200 layers) split by the
+        # arrays' alignment, which differs from process to process, at one unit in the last place
+        tolerance = 1e-12 * np.abs(reference).max(axis=0)
         for tag in ("fill", "load"):
-            np.testing.assert_array_equal(np.load(tmp_path / f"{tag}{i}.npy"), reference)
+            assert np.all(np.abs(np.load(tmp_path / f"{tag}{i}.npy") - reference) <= tolerance), (tag, i)
