@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
-from .joints import CLAMP, HINGE, chain_kinematics
+from .joints import HINGE, chain_kinematics
 from .linalg import cholesky_solve
 
 
@@ -39,28 +39,22 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
         loads.add_end_loads(bd, b, d.loads, d.level, t, theta, p, Q, w.rho, w.rho_p)
 
 
-@njit(cache=True, inline="always")
-def _selected_column(theta_column, p_index, i):
-    """Row i >= 2 of a beam's T is the unit row of this column of the reduced coordinates (-1: none)."""
-    if i == 2:
-        return theta_column
-    return p_index[i - 3]
-
-
 @njit(cache=True)
 def reduced_system(d, t, qm, vm, hist, w):
     """M_red = sum T^T M T and Q_red = sum T^T (Q - M gamma) over the beams.
 
     T's rows are of two kinds: the frame angle's and the modal coordinates' select one column
-    each, and only a hinged beam's two origin rows are dense, over its ancestors' columns
-    (``dense_columns``); the sum is formed block by block, never multiplying by T's zeros.
+    each (``selected_rows``, ``selected_columns``), and only a hinged beam's two origin rows are
+    dense, over its ancestors' columns (``dense_columns``); the sum is formed block by block, never
+    multiplying by T's zeros.
     """
     chain_kinematics(d, t, qm, vm, w)
     # fields read once: a StructRef field read in a loop is a load and a reference count each time
     Mi, Qi, MT, Mred, Qred, gam = w.Mi, w.Qi, w.MT, w.Mred, w.Qred, w.gam
     theta, theta_dot, p, p_dot, T_all = w.theta, w.theta_dot, w.p, w.p_dot, w.T
     bd = d.beams
-    root_kind, theta_index, p_index_all = bd.root_kind, bd.theta_index, bd.p_index
+    root_kind, n_selected, selected_rows, selected_columns = bd.root_kind, bd.n_selected, bd.selected_rows, \
+        bd.selected_columns
     nf = Mi.shape[0]
     Mred[:, :] = 0.0
     Qred[:] = 0.0
@@ -68,17 +62,12 @@ def reduced_system(d, t, qm, vm, hist, w):
         beam_mass_and_forces(d, b, t, theta[b], p[b], theta_dot[b], p_dot[b], hist, w, Mi, Qi)
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
             Qi[i] -= Mi[i, 0] * gam[b, 0] + Mi[i, 1] * gam[b, 1] + Mi[i, 2] * gam[b, 2]
-        theta_column = -1 if root_kind[b] == CLAMP else theta_index[b]
-        p_index = p_index_all[b]
-        for i in range(2, nf):
-            r = _selected_column(theta_column, p_index, i)
-            if r < 0:
-                continue
+        ns, rows, columns = n_selected[b], selected_rows[b], selected_columns[b]
+        for a in range(ns):
+            i, r = rows[a], columns[a]
             Qred[r] += Qi[i]
-            for j in range(2, nf):
-                c = _selected_column(theta_column, p_index, j)
-                if c >= 0:
-                    Mred[r, c] += Mi[i, j]
+            for a2 in range(ns):
+                Mred[r, columns[a2]] += Mi[i, rows[a2]]
         if root_kind[b] != HINGE:
             continue
         T = T_all[b]
@@ -91,11 +80,11 @@ def reduced_system(d, t, qm, vm, hist, w):
         for k in range(nd):
             c = dense_columns[k]
             Qred[c] += T[0, c] * Qi[0] + T[1, c] * Qi[1]
-            for i in range(2, nf):            # the origin rows against the selected ones, and M's symmetry
-                r = _selected_column(theta_column, p_index, i)
-                if r >= 0:
-                    Mred[r, c] += MT[i, k]
-                    Mred[c, r] += MT[i, k]
+            for a in range(ns):               # the origin rows against the selected ones, and M's symmetry
+                r = columns[a]
+                mt = MT[rows[a], k]
+                Mred[r, c] += mt
+                Mred[c, r] += mt
             for k2 in range(nd):
                 c2 = dense_columns[k2]
                 Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]

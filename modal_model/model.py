@@ -119,6 +119,11 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         bd.probe_y[b] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
         bd.probe_layer_w[b] = bm.width * dy
         j = system.root_joint(b)
+        selected = ([] if isinstance(j, Clamp) else [(2, lay.theta_index[b])]) + [
+            (3 + m, lay.p_index[b, m]) for m in range(n)]
+        bd.n_selected[b] = len(selected)
+        bd.selected_rows[b, :len(selected)] = [i for i, _ in selected]
+        bd.selected_columns[b, :len(selected)] = [c for _, c in selected]
         bd.parent[b] = -1
         if isinstance(j, Hinge):
             bd.root_kind[b], bd.parent[b] = joints.HINGE, j.parent

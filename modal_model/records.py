@@ -32,7 +32,7 @@ _BEAM_SCALARS_F8 = ("length", "m", "E1", "J11", "E", "EI", "sigma_y", "hardening
 # plastic: does fibre work; n_quad: full-kinematics Gauss points (0 below full stiffening);
 # n1, n2: plastic cells (0 for an elastic beam); n_dense: how many of dense_columns are used
 _BEAM_SCALARS_I8 = ("root_kind", "parent", "rot_kind", "theta_index", "plastic", "n_quad", "n1", "n2",
-                    "n_probes", "n_layers", "n_dense")
+                    "n_probes", "n_layers", "n_dense", "n_selected")
 _BEAM_VECTORS = ("Y1", "Y2", "Z11", "Z12", "phi1_tip", "phi2_tip", "dphi2_tip", "phi1_root", "phi2_root",
                  "dphi2_root")
 # W_sum = W11 + W22 (the modal mass), W_skew = W12 - W21 (the Coriolis coupling), formed once
@@ -45,6 +45,10 @@ BEAM_FIELDS = {
     "rot_params": (F8, ("beams", 5)),
     "p_index": (I8, ("beams", "modes")),            # each modal coordinate's place in the coordinates
     "dense_columns": (I8, ("beams", "coords")),     # where a hinged beam's origin rows of T can be non-zero
+    # the rows of T that select one coordinate each (the frame angle's unless clamped, the modes'), and
+    # that coordinate; n_selected of them
+    "selected_rows": (I8, ("beams", "frame")),
+    "selected_columns": (I8, ("beams", "frame")),
     **{k: (F8, ("beams", "modes")) for k in _BEAM_VECTORS},
     **{k: (F8, ("beams", "modes", "modes")) for k in _BEAM_MATRICES},
     "N_sym": (F8, ("beams", "modes", "modes", "modes")),
