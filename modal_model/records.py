@@ -11,8 +11,8 @@ kernels get the same arrays as a numba StructRef (``kernel_records``): one point
 where a namedtuple of sixty arrays would be passed as some five hundred machine arguments to
 every call and would triple the compile. The StructRef holds the namedtuple, which keeps the
 arrays alive, and views of them that carry no reference count: reading a field in a kernel
-then costs a load, not the two atomic counter updates an owned array would (about as much
-again as the modal right-hand side's own arithmetic). A beam's data is row ``b`` of every field
+then costs a load, not the two atomic counter updates of an owned array (which, measured, more
+than doubled the time of the modal right-hand side). A beam's data is row ``b`` of every field
 of ``BeamData``, so a kernel takes the system's beams and an index.
 """
 from __future__ import annotations
