@@ -301,7 +301,9 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     # the explicit driver lands exactly on the pictures' instants and the end; the progress pauses
     # between them take the first step past them, so reporting progress does not change the steps
     landings = _without_round_off_twins(wanted + [duration], duration)
-    pauses = _without_round_off_twins(list(duration * np.arange(1, chunks + 1) / chunks) + landings, duration)
+    # without a progress callback there is nothing to pause for (a compiled call costs its arguments' typing)
+    reports = list(duration * np.arange(1, chunks + 1) / chunks) if progress is not None else []
+    pauses = _without_round_off_twins(reports + landings, duration)
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     for t_pause in pauses:
         if t_pause <= t:

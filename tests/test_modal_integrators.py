@@ -46,7 +46,10 @@ def test_progress_pauses_do_not_change_the_steps(single_elastic, integrator):
     """Only the end and the pictures' instants are landed on; a progress pause takes the next step as it comes."""
     from comparisons.to_modal import modal_options, modal_system
     system, options = modal_system(single_elastic), modal_options(single_elastic, integrator=integrator)
-    runs = [simulate(system, 0.1, 1e-3, options, chunks=chunks) for chunks in (1, 100)]
+    reported = []
+    runs = [simulate(system, 0.1, 1e-3, options, chunks=100, progress=lambda t, t_end: reported.append(t)),
+            simulate(system, 0.1, 1e-3, options)]          # no progress callback: no pauses
+    assert len(reported) >= 100
     assert runs[0].stats["steps"] == runs[1].stats["steps"]
     for column in ("theta_1", "w_mid_1", "M_mid_1", "E_total"):
         assert np.array_equal(runs[0].series[column], runs[1].series[column]), column
