@@ -34,24 +34,24 @@ RungeKutta = namedtuple("RungeKutta", [
 ])
 
 
+def _row(terms, i, width):
+    """(stages, weights) of a row's terms, padded with stage -1; i: the row's own stage (None: the error row)."""
+    stages, weights = -np.ones(width, np.int64), np.zeros(width)
+    for q, (j, w) in enumerate(terms):
+        if i is not None and j >= i:
+            raise ValueError(f"row {i} of an explicit method sums slope {j}")
+        stages[q], weights[q] = j, w
+    return stages, weights
+
+
 def _method(c, rows, error, dense) -> RungeKutta:
     """rows[i], error: (factor, [(stage, weight), ...], divisor); row 0 (the first stage) is empty."""
-    s = len(c)
     width = max(len(r[1]) for r in rows + [error])
-    stages = -np.ones((s, width), np.int64)
-    weights = np.zeros((s, width))
-    factor, divisor = np.ones(s), np.ones(s)
-    for i, (f, terms, d) in enumerate(rows):
-        factor[i], divisor[i] = f, d
-        for q, (j, w) in enumerate(terms):
-            if j >= i:
-                raise ValueError(f"row {i} of an explicit method sums slope {j}")
-            stages[i, q], weights[i, q] = j, w
+    stages, weights = (np.array(a) for a in zip(*(_row(terms, i, width) for i, (_, terms, _) in enumerate(rows))))
+    factor = np.array([f for f, _, _ in rows], float)
+    divisor = np.array([d for _, _, d in rows], float)
     f, terms, d = error
-    e_stages = -np.ones(width, np.int64)
-    e_weights = np.zeros(width)
-    for q, (j, w) in enumerate(terms):
-        e_stages[q], e_weights[q] = j, w
+    e_stages, e_weights = _row(terms, None, width)
     return RungeKutta(np.asarray(c, float), stages, weights, factor, divisor, e_stages, e_weights,
                       np.array([f], float), np.array([d], float), np.asarray(dense, float))
 
