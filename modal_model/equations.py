@@ -14,7 +14,7 @@ from numba import njit
 
 from . import elasticity, floating_frame, full_kinematics, loads, plasticity, stiffening
 from .joints import HINGE, chain_kinematics
-from .linalg import cholesky_solve
+from .linalg import cholesky_solve, zero_matrix, zero_vector
 
 
 @njit(cache=True)
@@ -22,8 +22,8 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
     """M and Q of beam b; without deformation forces (elastic, plastic, end loads) Q holds only the
     inertial and gravity terms, which is all the kinetic energy needs of it."""
     bd = d.beams
-    M[:, :] = 0.0
-    Q[:] = 0.0
+    zero_matrix(M)
+    zero_vector(Q)
     if d.level == stiffening.FULL:
         full_kinematics.add_mass_and_forces(bd, b, d.gravity, theta, p, theta_dot, p_dot, M, Q, w.scratch)
     else:
@@ -56,8 +56,8 @@ def reduced_system(d, t, qm, vm, hist, w):
     root_kind, n_selected, selected_rows, selected_columns = bd.root_kind, bd.n_selected, bd.selected_rows, \
         bd.selected_columns
     nf = Mi.shape[0]
-    Mred[:, :] = 0.0
-    Qred[:] = 0.0
+    zero_matrix(Mred)
+    zero_vector(Qred)
     for b in range(d.order.shape[0]):
         beam_mass_and_forces(d, b, t, theta[b], p[b], theta_dot[b], p_dot[b], hist, w, Mi, Qi)
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
@@ -99,7 +99,7 @@ def accelerations(d, t, y, hist, w):
     for i in range(nd):                       # element loops, not slice copies: a slice copy compiles
         qm[i] = y[i]                          # a shape check with its formatted error message
         vm[i] = y[nd + i]
-    vm[nd:] = 0.0
+    zero_vector(vm, nd)
     if N == nd:
         reduced_system(d, t, qm, vm, hist, w)
         return cholesky_solve(Mred, Qred, w.L, acc, N)
@@ -120,7 +120,7 @@ def accelerations(d, t, y, hist, w):
             for c in range(N - nd):
                 s += d.Kaa_inv[r, c] * residual[c]
             qm[nd + r] += s
-    acc[nd:] = 0.0
+    zero_vector(acc, nd)
     return ok
 
 

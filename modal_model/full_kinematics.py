@@ -9,6 +9,8 @@ of the quadrature loop.
 import numpy as np
 from numba import njit
 
+from .linalg import zero_matrix, zero_vector
+
 
 @njit(cache=True)
 def add_mass_and_forces(bd, b, grav, theta, p, theta_dot, p_dot, M, Q, work):
@@ -22,14 +24,14 @@ def add_mass_and_forces(bd, b, grav, theta, p, theta_dot, p_dot, M, Q, work):
     Hv = work[2, :n]
     S_rt1 = S_rt2 = 0.0                    # int mu I~ rho
     S_rp = work[3:5, :n]                   # int mu up
-    S_rp[:, :] = 0.0
+    zero_matrix(S_rp)
     Mtt = 0.0
     Mtp = work[5, :n]
-    Mtp[:] = 0.0
+    zero_vector(Mtp)
     Ac1 = Ac2 = 0.0                        # int mu a_c (frame)
     Qt = 0.0
     Qp = work[6, :n]
-    Qp[:] = 0.0
+    zero_vector(Qp)
     Mpp = M[3:, 3:]
     wq_mu, xq, phi1q, phi2q, Hq = bd.wq_mu[b], bd.xq[b], bd.phi1q[b], bd.phi2q[b], bd.Hq[b]
     for g in range(bd.n_quad[b]):

@@ -47,12 +47,14 @@ def chain_kinematics(d, t, qm, vm, w):
     # fields read once: a StructRef field read in a loop is a load and a reference count each time
     T, tau, gam, r0, theta, theta_dot, p, p_dot = w.T, w.tau, w.gam, w.r0, w.theta, w.theta_dot, w.p, w.p_dot
     root_kind, theta_index, p_index_all = bd.root_kind, bd.theta_index, bd.p_index
-    for idx in range(d.order.shape[0]):
-        b = d.order[idx]
+    order, level = d.order, d.level
+    for idx in range(order.shape[0]):
+        b = order[idx]
         p_index = p_index_all[b]
         # T's pattern is fixed by the joints: entries outside it keep a fresh work record's zeros
-        tau[b, :] = 0.0
-        gam[b, :] = 0.0
+        for i in range(3):
+            tau[b, i] = 0.0
+            gam[b, i] = 0.0
         if root_kind[b] == CLAMP:
             th, thd, thdd = prescribed_angle(bd.rot_kind[b], bd.rot_params[b], t)
             tau[b, 2] = thd
@@ -74,7 +76,7 @@ def chain_kinematics(d, t, qm, vm, w):
         j = bd.parent[b]
         pj = p[j]
         vj = p_dot[j]
-        vHv = foreshortened_point(d.level, bd.length[j], bd.phi1_tip[j], bd.phi2_tip[j], bd.H_tip[j], pj, vj,
+        vHv = foreshortened_point(level, bd.length[j], bd.phi1_tip[j], bd.phi2_tip[j], bd.H_tip[j], pj, vj,
                                   rho, rho_p)
         c, s = np.cos(theta[j]), np.sin(theta[j])
         ax, ay = c * rho[0] - s * rho[1], s * rho[0] + c * rho[1]          # A rho

@@ -34,3 +34,20 @@ def cholesky_solve(A, b, L, x, n):
             s -= L[k, i] * x[k]
         x[i] = s * L[i, i]
     return True
+
+
+# explicit loops: a slice assignment on an array of run-time shape compiles numba's general
+# broadcasting loop, several times slower on the small arrays of these kernels
+@njit(cache=True)
+def zero_vector(x, start=0):
+    """x[start:] = 0."""
+    for i in range(start, x.shape[0]):
+        x[i] = 0.0
+
+
+@njit(cache=True)
+def zero_matrix(A):
+    """A[:, :] = 0."""
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            A[i, j] = 0.0
