@@ -3,7 +3,7 @@
 The truth the reduced modal model is judged by; it shares no code with it.
 
     Beam, Pin, Hinge, Clamp, EndLoad, System   -- the problem (api.py)
-    FEOptions                                   -- resolution and solver settings
+    FEOptions                                   -- resolution and solver settings (options.py)
     simulate(system, duration, output_interval, options, progress=None) -> FEResult
     static_solve(system, options, load_steps=20, control=None, ...) -> StaticResult
     write_xdmf(result, folder, stem)            -- ParaView time series
@@ -16,11 +16,12 @@ banded (band LU), integrator (generalised-alpha + Newton), problem (the compiled
 hooks the integrator calls), outputs (MODEL.md section 4 quantities), energy,
 dynamics (simulate), static (static_solve), xdmf, benchmark.
 """
-from .api import (Beam, Clamp, EndLoad, FEOptions, FEResult, Hinge, Pin, SimulationError,
-                  System)
+from .api import Beam, Clamp, EndLoad, FEResult, Hinge, Pin, SimulationError, System
+from .options import SPECS as OPTION_SPECS
+from .options import FEOptions, OptionError
 from .dynamics import simulate
 from .static import StaticResult, static_solve
 from .xdmf import write_xdmf
 
-__all__ = ["Beam", "Pin", "Hinge", "Clamp", "EndLoad", "System", "FEOptions", "FEResult",
+__all__ = ["Beam", "Pin", "Hinge", "Clamp", "EndLoad", "System", "FEOptions", "OptionError", "OPTION_SPECS", "FEResult",
            "SimulationError", "simulate", "static_solve", "StaticResult", "write_xdmf"]

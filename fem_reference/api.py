@@ -8,6 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Optional, Sequence
 
+from .options import FEOptions, OptionError  # noqa: F401  (part of the problem description)
+
 
 @dataclass
 class Beam:
@@ -85,51 +87,6 @@ class System:
     gravity: Sequence[float] = (0.0, -9.81)
     initial_angles: Optional[Sequence[float]] = None
     initial_angular_velocities: Optional[Sequence[float]] = None
-
-
-@dataclass
-class FEOptions:
-    """Resolution and solver settings.
-
-    fibre_layers: fibres through the height. An even count is laid out as
-    fibre_layers/2 equal layers with a 2-point Gauss rule each, which makes the
-    elastic section stiffness and the fully plastic moment exact; an odd count
-    uses midpoint layers.
-    section_points: Gauss-Lobatto points per element (ends included).
-    rho_inf: spectral radius at infinite frequency of the generalised-alpha
-    scheme; 0.9 damps the stiff axial and rotary modes that the sudden release
-    excites while keeping second order accuracy; 1.0 is non-dissipative.
-    rotary_inertia: add the section's rotary inertia rho I, lumped per node
-    (Rayleigh beam). Off by default: the Euler-Bernoulli model of MODEL.md has none.
-    mass: "consistent" is the corotational consistent inertia of the element's own
-    linear-axial / cubic-transverse field (see inertia.py); "lumped" is the constant
-    row-sum lumped mass in global coordinates, kept as an independent formulation that
-    must converge to the same answer (its chain rotary inertia is O(h^2) wrong).
-    """
-    elements_per_beam: int = 20
-    fibre_layers: int = 20
-    section_points: int = 3
-    dt: float = 1e-4
-    rho_inf: float = 0.9
-    newton_rtol: float = 1e-10   # residual below atol + rtol * (heaviest nodal weight or load): converged
-    newton_atol: float = 1e-12
-    newton_dtol: float = 1e-11     # Newton correction (m, rad) below dtol * longest beam length: converged
-    max_newton: int = 25
-    max_step_cuts: int = 8
-    plasticity: bool = True
-    rotary_inertia: bool = False
-    mass: str = "consistent"      # or "lumped" (needs rotary_inertia=True): for convergence studies
-    keep_snapshots: bool = True
-
-    @classmethod
-    def reference_resolution(cls, **overrides) -> "FEOptions":
-        """The resolution whose w_mid, M_mid and probe plastic strains of the paper's
-        single pendulum lie within 1% of peak of a run with twice the elements and half
-        the step (tests/test_fem_refinement.py). The plain defaults (20 elements,
-        dt = 1e-4 s) are the benchmark resolution: angles and deflections are converged
-        there, the midspan moment and plastic strain only to a few percent, because the
-        high bending modes the sudden release excites carry them."""
-        return cls(**{**dict(elements_per_beam=40, dt=1.25e-5), **overrides})
 
 
 @dataclass

@@ -153,10 +153,6 @@ class Model:
         self.gravity = g
         self.inertia_energies = np.zeros(2)
         lumped = options.mass == "lumped"
-        if options.mass not in ("consistent", "lumped"):
-            raise ValueError("FEOptions.mass must be 'consistent' or 'lumped'")
-        if lumped and not options.rotary_inertia:
-            raise ValueError("mass='lumped' needs rotary_inertia=True (the rotations carry no other mass)")
         self.idata = InertiaData(self.elem_dofs, self.L0, self.elem_mu, xg, wg, g, self.rot_mass,
                                  self.beta_trial, self.inertia_energies, lumped,
                                  self.translation_mass, self.gravity_force)
