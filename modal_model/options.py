@@ -14,6 +14,7 @@ A model assembles only the submodels its options ask for:
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -37,7 +38,13 @@ class OptionSpec:
     kind: type | tuple = ()
     minimum: float | None = None
     exclusive_minimum: bool = False
+    maximum: float | None = None
 
+
+# beyond these the mode shapes' closed forms lose their digits (cosh of large arguments) and the
+# grid outgrows any use: refused rather than run into round-off or memory
+MAX_MODES = 40
+MAX_GRID = 400
 
 SPECS: dict[str, OptionSpec] = {
     "plasticity": OptionSpec(
@@ -48,8 +55,9 @@ SPECS: dict[str, OptionSpec] = {
         "first-order", "geometric stiffening level", ("none", "first-order", "full")),
     "axial": OptionSpec(
         "dynamic", "treatment of the axial modes", ("dynamic", "quasi-static", "rigid")),
-    "axial_modes": OptionSpec(3, "number of axial modes (ignored when axial = rigid)", kind=int, minimum=1),
-    "transverse_modes": OptionSpec(3, "number of transverse modes", kind=int, minimum=1),
+    "axial_modes": OptionSpec(3, "number of axial modes (ignored when axial = rigid)", kind=int, minimum=1,
+                              maximum=MAX_MODES),
+    "transverse_modes": OptionSpec(3, "number of transverse modes", kind=int, minimum=1, maximum=MAX_MODES),
     "axial_family": OptionSpec("fixed-free", "axial mode family", modes.AXIAL_FAMILIES),
     "transverse_family": OptionSpec(
         "simply-supported", "transverse mode family (cantilever for a beam clamped to its frame)",
@@ -60,9 +68,9 @@ SPECS: dict[str, OptionSpec] = {
         "which damps unresolved axial vibration; or implicit Radau IIA (stiff)",
         ("dopri5", "rk4", "radau")),
     "rtol": OptionSpec(1e-7, "relative error tolerance of the integrator", kind=float, minimum=0.0,
-                       exclusive_minimum=True),
+                       exclusive_minimum=True, maximum=1e-2),
     "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
-                       exclusive_minimum=True),
+                       exclusive_minimum=True, maximum=1e-2),
     "velocity_atol": OptionSpec(
         "uniform", "absolute tolerance of the modal velocities: atol itself, or atol times the mode's "
         "natural frequency on a fixed frame, so that a velocity error counts as much as a displacement "
@@ -71,11 +79,12 @@ SPECS: dict[str, OptionSpec] = {
         "modes, whose unresolved vibration DOPRI5 would then let grow",
         ("uniform", "mode-frequency")),
     "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
-                           minimum=0.0),
+                           minimum=0.0, maximum=1e3),
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
-                                    kind=int, minimum=8),
+                                    kind=int, minimum=8, maximum=1000),
     "quasi_static_iterations": OptionSpec(
-        1, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted step", kind=int, minimum=1),
+        1, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted "
+        "step", kind=int, minimum=1, maximum=50),
 }
 
 
@@ -130,18 +139,20 @@ def validate_option(key: str, value):
         if (not isinstance(value, (list, tuple)) or len(value) != 2
                 or not all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
             raise OptionError(key, f"{value!r} must be two whole numbers [n1, n2]")
-        if min(value) < 1:
-            raise OptionError(key, f"{list(value)} must have n1 >= 1 and n2 >= 1")
+        if min(value) < 1 or max(value) > MAX_GRID:
+            raise OptionError(key, f"{list(value)} must have 1 <= n1, n2 <= {MAX_GRID}")
         return tuple(value)
     if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
-    if isinstance(value, bool) or not isinstance(value, spec.kind):
-        raise OptionError(key, f"{value!r} must be {'a whole number' if spec.kind is int else 'a number'}")
+    if isinstance(value, bool) or not isinstance(value, spec.kind) or not math.isfinite(value):
+        raise OptionError(key, f"{value!r} must be {'a whole number' if spec.kind is int else 'a finite number'}")
     if spec.minimum is not None:
         low_bad = value <= spec.minimum if spec.exclusive_minimum else value < spec.minimum
         if low_bad:
             op = ">" if spec.exclusive_minimum else ">="
             raise OptionError(key, f"{value!r} must be {op} {spec.minimum}")
+    if spec.maximum is not None and value > spec.maximum:
+        raise OptionError(key, f"{value!r} must be <= {spec.maximum:g}")
     return value
 
 
@@ -150,9 +161,10 @@ def documentation() -> str:
     rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
     for key, spec in SPECS.items():
         allowed = " / ".join(spec.choices) if spec.choices else (
-            "[n1, n2], each >= 1" if key == "grid" else
+            f"[n1, n2], each in 1..{MAX_GRID}" if key == "grid" else
             f"{'integer' if spec.kind is int else 'number'}"
-            + (f" {'>' if spec.exclusive_minimum else '>='} {spec.minimum:g}" if spec.minimum is not None else ""))
+            + (f" {'>' if spec.exclusive_minimum else '>='} {spec.minimum:g}" if spec.minimum is not None else "")
+            + (f", <= {spec.maximum:g}" if spec.maximum is not None else ""))
         default = list(spec.default) if isinstance(spec.default, tuple) else spec.default
         rows.append(f"| `{key}` | `{default}` | {allowed} | {spec.doc} |")
     return "\n".join(rows)
