@@ -10,12 +10,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import metrics
+from .quantities import beam_columns
 from .results import Result
-from .scene import COMPARED, Scene
+from .scene import Scene
 
 PAPER_FAST_CHANGE_TIMES = (0.6, 0.91)      # the outer beam's angular acceleration, MODEL.md section 1
 FAST_CHANGES = 4                           # the paper's two, and the two of the swing back within 2 s
-ENERGY_METRICS = ("modal_abs_residual", "modal_rel_residual", "fem_abs_residual", "fem_rel_residual")
 
 
 @dataclass
@@ -39,16 +39,11 @@ class Comparison:
 
 
 def compared_columns(scene: Scene, modal: Result, fem: Result) -> list[str]:
-    """Section-4 columns both results hold; plastic strain only where a beam can yield."""
-    cols = []
-    for i, beam in enumerate(scene.beams, start=1):
-        for q in COMPARED:
-            if q.startswith("eps_p") and beam.material != "elastic-plastic":
-                continue
-            name = f"{q}_{i}"
-            if name in modal.series and name in fem.series:
-                cols.append(name)
-    return cols
+    """Section-4 columns, at the midspan and every probe, that both results hold; plastic strain
+    only where a beam can yield."""
+    return [name for i, beam in enumerate(scene.beams, start=1)
+            for name in beam_columns(i, scene.probes, plastic=beam.material == "elastic-plastic")
+            if name in modal.series and name in fem.series]
 
 
 def outer_angular_acceleration(result: Result):

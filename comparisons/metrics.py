@@ -22,6 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from .quantities import ENERGY_METRICS, ENERGY_QUANTITY, METRIC_KEYS, ROW_KEYS, split_acceptance_key
+
 # Two time grids are "the same" when every sample agrees to this fraction of the span:
 # the models write t = i * dt, so equal grids agree to rounding, far below this.
 SAME_GRID_TOLERANCE = 1e-9
@@ -35,13 +37,6 @@ SPECTRUM_PADDING = 8
 OSCILLATING_PREFIXES = ("theta_", "omega_", "w_mid_", "M_mid_", "w_at_", "M_at_")
 PLASTIC_PREFIXES = ("eps_p_",)
 
-ROW_KEYS = ("quantity", "grid", "max_abs", "max_rel", "rms_abs", "rms_rel",
-            "mean_ref", "mean_model", "mean_error",
-            "decay_ref", "decay_model", "freq_ref_hz", "freq_model_hz", "freq_diff_hz",
-            "peak_time_ref", "peak_time_model", "peak_time_shift",
-            "growth_time_ref", "growth_time_model", "growth_time_shift", "notes")
-# Keys whose value is a number (or None when the metric does not apply to the quantity).
-METRIC_KEYS = tuple(k for k in ROW_KEYS if k not in ("quantity", "grid", "notes"))
 
 
 # ----------------------------------------------------------------------------- grids
@@ -547,14 +542,16 @@ def check_thresholds(rows: list[dict], thresholds: dict) -> list[dict]:
     by_quantity = {row["quantity"]: row for row in rows}
     failures = []
     for key, limit in thresholds.items():
-        quantity, dot, metric = key.rpartition(".")
-        failure = {"quantity": quantity if dot else key, "metric": metric if dot else None,
-                   "value": None, "limit": float(limit)}
-        if not dot:
-            failures.append({**failure, "reason": f"threshold key {key!r} is not '<quantity>.<metric>'"})
+        try:
+            quantity, metric = split_acceptance_key(key)
+        except ValueError as e:
+            failures.append({"quantity": key, "metric": None, "value": None, "limit": float(limit),
+                             "reason": str(e)})
             continue
-        if metric not in METRIC_KEYS:
-            failures.append({**failure, "reason": f"unknown metric {metric!r}; known: {', '.join(METRIC_KEYS)}"})
+        failure = {"quantity": quantity, "metric": metric, "value": None, "limit": float(limit)}
+        known = ENERGY_METRICS if quantity == ENERGY_QUANTITY else METRIC_KEYS
+        if metric not in known:
+            failures.append({**failure, "reason": f"unknown metric {metric!r}; known: {', '.join(known)}"})
             continue
         row = by_quantity.get(quantity)
         if row is None:

@@ -6,12 +6,20 @@ is allowed, so a user can fix the file without reading code.
 from __future__ import annotations
 
 import math
+import os
 import tomllib
+import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fem_reference.options import SPECS as FE_SPECS
+from fem_reference.options import FEOptions
+from fem_reference.options import OptionError as FEOptionError
+from fem_reference.options import validate_option as validate_fem_option
 from modal_model.options import SPECS as MODAL_SPECS
 from modal_model.options import ModalOptions, OptionError, validate_option
+
+from .quantities import acceptance_problem, beam_columns
 
 
 class SceneError(ValueError):
@@ -89,6 +97,68 @@ ROTATION_KEYS = {"constant": {"kind", "theta0"}, "spin-up": {"kind", "theta0", "
                  "harmonic": {"kind", "theta0", "amplitude", "frequency"}}
 LOAD_KEYS = {"beam": None, "end": "tip", "force": [0.0, 0.0], "moment": 0.0, "ramp_time": 0.0}
 MATERIALS = ("elastic", "elastic-plastic")
+FEM_RESOLUTIONS = ("default", "reference")      # [fem] resolution: FEOptions() or FEOptions.reference_resolution()
+
+
+@dataclass(frozen=True)
+class Range:
+    """The values a number may take: low < x (or low <= x) and x <= high, in unit."""
+    low: float
+    high: float
+    unit: str
+    low_open: bool = False
+    why: str = ""
+
+    def holds(self, x: float) -> bool:
+        return (x > self.low if self.low_open else x >= self.low) and x <= self.high
+
+    def text(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{self.low:g} {'<' if self.low_open else '<='} x <= {self.high:g}{unit}"
+
+
+# Physical ranges, wide enough for any beam system a planar Euler-Bernoulli model describes and
+# narrow enough that no value overflows the models' arithmetic (1e300 squared is inf)
+RANGES = {
+    "scene.duration": Range(0.0, 1e4, "s", low_open=True),
+    "scene.output_interval": Range(0.0, 1e4, "s", low_open=True),
+    "scene.gravity": Range(-1e3, 1e3, "m/s^2"),
+    "beams.length": Range(0.0, 1e3, "m", low_open=True),
+    "beams.width": Range(0.0, 1e2, "m", low_open=True, why="and at most the length: a beam is slender"),
+    "beams.height": Range(0.0, 1e2, "m", low_open=True, why="and at most the length: a beam is slender"),
+    "beams.youngs_modulus": Range(1e3, 1e13, "Pa"),
+    "beams.density": Range(1.0, 1e5, "kg/m^3"),
+    "beams.yield_stress": Range(0.0, 1e11, "Pa", low_open=True,
+                                why="and at most youngs_modulus / 10: a yield strain within small strains"),
+    "beams.hardening_modulus": Range(0.0, 1e13, "Pa"),
+    "beams.initial_angle": Range(-1e3, 1e3, "rad"),
+    "beams.initial_angular_velocity": Range(-1e4, 1e4, "rad/s"),
+    "joints.at": Range(-1e4, 1e4, "m"),
+    "joints.rotation.theta0": Range(-1e3, 1e3, "rad"),
+    "joints.rotation.omega": Range(-1e4, 1e4, "rad/s"),
+    "joints.rotation.ramp_time": Range(0.0, 1e4, "s", low_open=True),
+    "joints.rotation.amplitude": Range(-1e3, 1e3, "rad"),
+    "joints.rotation.frequency": Range(0.0, 1e5, "Hz", low_open=True),
+    "loads.force": Range(-1e12, 1e12, "N"),
+    "loads.moment": Range(-1e12, 1e12, "N m"),
+    "loads.ramp_time": Range(0.0, 1e4, "s"),
+    "output.probes": Range(0.0, 1.0, "", why="a fraction of the beam length"),
+    "report.pictures_at": Range(0.0, 1e4, "s", why="and within scene.duration"),
+    "acceptance": Range(0.0, 1e300, "", why="an upper bound on the metric's magnitude"),
+}
+MAX_PROBES = 20
+MAX_PICTURES = 50
+MAX_NAME_LENGTH = 200
+# a result keeps every sample in memory while it runs and again while it is written
+MEMORY_SHARE = 0.5
+COPIES_IN_MEMORY = 3
+
+
+def ranges_documentation() -> str:
+    """A Markdown table of every scene number's allowed range, for the README."""
+    rows = ["| key | allowed |", "|---|---|"]
+    rows += [f"| `{key}` | {r.text()}{' (' + r.why + ')' if r.why else ''} |" for key, r in RANGES.items()]
+    return "\n".join(rows)
 
 
 class _Reader:
@@ -107,19 +177,21 @@ class _Reader:
                           f"unknown key; allowed here: {', '.join(sorted(allowed))}")
         return value
 
-    def number(self, value, key, positive=False, non_negative=False):
+    def number(self, value, key, kind):
+        """A finite number within RANGES[kind]."""
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             self.fail(key, f"{value!r} must be a finite number")
-        if positive and value <= 0:
-            self.fail(key, f"{value!r} must be > 0")
-        if non_negative and value < 0:
-            self.fail(key, f"{value!r} must be >= 0")
-        return float(value)
+        value = float(value)
+        allowed = RANGES[kind]
+        if not allowed.holds(value):
+            self.fail(key, f"{value!r} is out of range; allowed: {allowed.text()}"
+                           + (f" ({allowed.why})" if allowed.why else ""))
+        return value
 
-    def vector(self, value, key):
+    def vector(self, value, key, kind):
         if not isinstance(value, list) or len(value) != 2:
             self.fail(key, f"{value!r} must be two numbers [x, y]")
-        return tuple(self.number(v, f"{key}[{i}]") for i, v in enumerate(value))
+        return tuple(self.number(v, f"{key}[{i}]", kind) for i, v in enumerate(value))
 
     def string(self, value, key, choices=None):
         if not isinstance(value, str):
@@ -128,46 +200,139 @@ class _Reader:
             self.fail(key, f"{value!r} is not allowed; choose one of {', '.join(choices)}")
         return value
 
+    def name(self, value, key):
+        """Text that ends up in file names, HDF5 attributes and pages: printable, one line, not too long."""
+        self.string(value, key)
+        bad = [c for c in value if unicodedata.category(c) in ("Cc", "Cs")]
+        if bad:
+            self.fail(key, f"holds the control character {bad[0]!r}; use printable text on one line")
+        if len(value) > MAX_NAME_LENGTH:
+            self.fail(key, f"is {len(value)} characters long; at most {MAX_NAME_LENGTH} are allowed")
+        return value
+
     def required(self, table, key, prefix):
         if key not in table:
             self.fail(f"{prefix}.{key}" if prefix else key, "is required")
         return table[key]
 
+    def number_list(self, value, key, kind, limit, what):
+        if not isinstance(value, list) or not value:
+            self.fail(key, f"must be a non-empty list of {what}")
+        if len(value) > limit:
+            self.fail(key, f"holds {len(value)} entries; at most {limit} are allowed")
+        numbers = [self.number(x, f"{key}[{i}]", kind) for i, x in enumerate(value)]
+        for i, x in enumerate(numbers):
+            if x in numbers[:i]:
+                self.fail(f"{key}[{i}]", f"{x:g} repeats {key}[{numbers.index(x)}]; give each entry once")
+        return numbers
 
-COMPARED = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
 
-
-def _acceptance(r: _Reader, table, n_beams: int) -> dict:
+def _acceptance(r: _Reader, table, beams, probes) -> dict:
     """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the modal model against
-    the reference, e.g. ``"w_mid_1.max_rel" = 0.1``; ``"energy.modal_rel_residual"`` bounds a
-    model's own energy-balance residual."""
-    from .compare import ENERGY_METRICS
-    from .metrics import METRIC_KEYS as THRESHOLD_METRICS
-
+    the reference, e.g. ``"w_mid_1.max_rel" = 0.1`` or ``"w_at_0.25_1.max_rel" = 0.1`` for a
+    probe; ``"energy.modal_rel_residual"`` bounds a model's own energy-balance residual."""
     r.table(table, "acceptance", set(table))
-    quantities = [f"{q}_{i}" for i in range(1, n_beams + 1) for q in COMPARED]
+    quantities = [c for i, b in enumerate(beams, start=1)
+                  for c in beam_columns(i, probes, plastic=b.material == "elastic-plastic")]
     out = {}
     for key, limit in table.items():
         where = f"acceptance.{key}"
-        quantity, _, metric = key.partition(".")
-        if quantity == "energy":
-            if metric not in ENERGY_METRICS:
-                r.fail(where, f"unknown energy metric {metric!r}; choose one of {', '.join(ENERGY_METRICS)}")
-        elif quantity not in quantities:
-            r.fail(where, f"unknown quantity {quantity!r}; write \"<quantity>.<metric>\" with a quantity among "
-                          f"{', '.join(quantities)} or energy")
-        elif metric not in THRESHOLD_METRICS:
-            r.fail(where, f"unknown metric {metric!r}; choose one of {', '.join(THRESHOLD_METRICS)}")
-        out[key] = r.number(limit, where, non_negative=True)
+        problem = acceptance_problem(key, quantities)
+        if problem:
+            r.fail(where, problem)
+        out[key] = r.number(limit, where, "acceptance")
     return out
+
+
+def _fem(r: _Reader, table) -> dict:
+    """The [fem] options, each checked against the FE reference's option table, then together."""
+    table = r.table(table, "fem", set(FE_SPECS) | {"resolution"})
+    checked = {}
+    for k, v in table.items():
+        if k == "resolution":
+            checked[k] = r.string(v, "fem.resolution", FEM_RESOLUTIONS)
+            continue
+        try:
+            checked[k] = validate_fem_option(k, v)
+        except FEOptionError as e:
+            r.fail(f"fem.{k}", e.message)
+    try:
+        fem_options_from(checked)
+    except FEOptionError as e:
+        r.fail(f"fem.{e.key}", e.message)
+    return checked
+
+
+def fem_options_from(values: dict) -> FEOptions:
+    values = dict(values)
+    resolution = values.pop("resolution", "default")
+    return FEOptions.reference_resolution(**values) if resolution == "reference" else FEOptions(**values)
+
+
+def _modal(r: _Reader, table) -> dict:
+    modal = r.table(table, "modal", set(MODAL_SPECS))
+    checked = {}
+    for k, v in modal.items():
+        try:
+            checked[k] = validate_option(k, v)
+        except OptionError as e:
+            r.fail(f"modal.{k}", e.message)
+    try:
+        ModalOptions(**checked)                 # options that are each valid but not together
+    except OptionError as e:
+        r.fail(f"modal.{e.key}", e.message)
+    return checked
+
+
+def _samples(r: _Reader, duration: float, interval: float) -> int:
+    """The output samples after t = 0: a whole number, so that both models sample one grid."""
+    if interval > duration:
+        r.fail("scene.output_interval", f"{interval:g} must not exceed scene.duration = {duration:g}")
+    ratio = duration / interval
+    count = round(ratio)
+    if abs(ratio - count) > 1e-9 * count:
+        r.fail("scene.output_interval", f"{interval:g} s does not divide scene.duration = {duration:g} s "
+                                        f"({ratio:.6g} intervals); choose an interval that does, e.g. "
+                                        f"{duration / max(count, 1):.6g} s")
+    return count
+
+
+def _memory_check(r: _Reader, samples: int, beams, probes, fem_values: dict):
+    """Refuse a run whose samples the machine cannot hold (the FE keeps shapes at every sample)."""
+    options = fem_options_from(fem_values)
+    columns = len(beams) * (2 + 4 * len(probes)) + 6
+    snapshot = (len(beams) * (options.elements_per_beam + 1) * 5 + len(beams) * options.elements_per_beam
+                * options.section_points * 2) if options.keep_snapshots else 0
+    needed = COPIES_IN_MEMORY * 8.0 * (samples + 1) * (columns + snapshot)
+    available = MEMORY_SHARE * os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    if needed > available:
+        r.fail("scene.output_interval",
+               f"{samples + 1} samples would need about {needed / 2**30:.3g} GiB while a run computes, more than "
+               f"{MEMORY_SHARE:.0%} of this machine's {available / MEMORY_SHARE / 2**30:.3g} GiB; raise "
+               f"output_interval or shorten scene.duration" + (", or set fem.keep_snapshots = false"
+                                                              if snapshot else ""))
+
+
+def _fem_steps(r: _Reader, interval: float, fem_values: dict):
+    dt = fem_options_from(fem_values).dt
+    steps = interval / dt
+    if abs(steps - round(steps)) > 1e-6 * max(round(steps), 1) or round(steps) < 1:
+        r.fail("fem.dt" if "dt" in fem_values else "fem.resolution",
+               f"the FE step {dt:g} s must divide scene.output_interval = {interval:g} s a whole number of times "
+               f"(now {steps:.6g}), so that the FE samples fall on the output grid")
 
 
 def load_scene(path) -> Scene:
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as e:
         raise SceneError(path, "(file)", f"cannot be read: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise SceneError(path, "(file)", f"is not UTF-8 text (byte {e.start} is {raw[e.start]:#04x}); "
+                                         "save it as UTF-8") from None
     return parse_scene(text, path)
 
 
@@ -179,12 +344,12 @@ def parse_scene(text: str, path="<scene>") -> Scene:
         raise SceneError(path, "(syntax)", f"not valid TOML: {e}") from None
     r.table(raw, "", TOP_KEYS)
     head = r.table(raw.get("scene", {}), "scene", set(SCENE_KEYS))
-    duration = r.number(r.required(head, "duration", "scene"), "scene.duration", positive=True)
-    interval = r.number(r.required(head, "output_interval", "scene"), "scene.output_interval", positive=True)
-    if interval > duration:
-        r.fail("scene.output_interval", f"{interval} must not exceed scene.duration = {duration}")
-    gravity = r.vector(head.get("gravity", SCENE_KEYS["gravity"]), "scene.gravity")
-    title = r.string(head.get("title", path if isinstance(path, str) else Path(path).stem), "scene.title")
+    duration = r.number(r.required(head, "duration", "scene"), "scene.duration", "scene.duration")
+    interval = r.number(r.required(head, "output_interval", "scene"), "scene.output_interval",
+                        "scene.output_interval")
+    samples = _samples(r, duration, interval)
+    gravity = r.vector(head.get("gravity", SCENE_KEYS["gravity"]), "scene.gravity", "scene.gravity")
+    title = r.name(head.get("title", path if isinstance(path, str) else Path(path).stem), "scene.title")
 
     beams_raw = raw.get("beams")
     if not isinstance(beams_raw, list) or not beams_raw:
@@ -193,22 +358,34 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     for i, b in enumerate(beams_raw):
         key = f"beams[{i}]"
         r.table(b, key, set(BEAM_KEYS))
-        name = r.string(r.required(b, "name", key), f"{key}.name")
+        name = r.name(r.required(b, "name", key), f"{key}.name")
+        if not name.strip():
+            r.fail(f"{key}.name", "is empty; give the beam a name")
         if name in [x.name for x in beams]:
             r.fail(f"{key}.name", f"{name!r} is used by another beam; names must be unique")
-        vals = {k: r.number(r.required(b, k, key), f"{key}.{k}", positive=True)
+        vals = {k: r.number(r.required(b, k, key), f"{key}.{k}", f"beams.{k}")
                 for k in ("length", "width", "height", "youngs_modulus", "density")}
+        for k in ("width", "height"):
+            if vals[k] > vals["length"]:
+                r.fail(f"{key}.{k}", f"{vals[k]:g} m exceeds the length {vals['length']:g} m; a beam model "
+                                     "needs a slender beam")
         material = r.string(b.get("material", "elastic"), f"{key}.material", MATERIALS)
         yield_stress = None
         if material == "elastic-plastic":
-            yield_stress = r.number(r.required(b, "yield_stress", key), f"{key}.yield_stress", positive=True)
+            yield_stress = r.number(r.required(b, "yield_stress", key), f"{key}.yield_stress", "beams.yield_stress")
+            if yield_stress > 0.1 * vals["youngs_modulus"]:
+                r.fail(f"{key}.yield_stress", f"{yield_stress:g} Pa is a yield strain of "
+                                              f"{yield_stress / vals['youngs_modulus']:.3g}; at most 0.1 "
+                                              "(youngs_modulus / 10) is allowed")
         elif "yield_stress" in b:
             r.fail(f"{key}.yield_stress", 'only an "elastic-plastic" material has a yield stress')
-        hardening = r.number(b.get("hardening_modulus", 0.0), f"{key}.hardening_modulus", non_negative=True)
+        hardening = r.number(b.get("hardening_modulus", 0.0), f"{key}.hardening_modulus", "beams.hardening_modulus")
         beams.append(BeamSpec(name=name, material=material, yield_stress=yield_stress, hardening_modulus=hardening,
-                              initial_angle=r.number(b.get("initial_angle", 0.0), f"{key}.initial_angle"),
+                              initial_angle=r.number(b.get("initial_angle", 0.0), f"{key}.initial_angle",
+                                                     "beams.initial_angle"),
                               initial_angular_velocity=r.number(b.get("initial_angular_velocity", 0.0),
-                                                                f"{key}.initial_angular_velocity"), **vals))
+                                                                f"{key}.initial_angular_velocity",
+                                                                "beams.initial_angular_velocity"), **vals))
     names = [b.name for b in beams]
 
     def beam_ref(value, key):
@@ -217,9 +394,12 @@ def parse_scene(text: str, path="<scene>") -> Scene:
             r.fail(key, f"names no beam; the beams are {', '.join(map(repr, names))}")
         return value
 
+    joints_raw = raw.get("joints", [])
+    if not isinstance(joints_raw, list):
+        r.fail("joints", "must be a list of [[joints]] tables")
     joints = []
     held = {}
-    for i, j in enumerate(raw.get("joints", [])):
+    for i, j in enumerate(joints_raw):
         key = f"joints[{i}]"
         if not isinstance(j, dict):
             r.fail(key, "must be a table")
@@ -233,7 +413,7 @@ def parse_scene(text: str, path="<scene>") -> Scene:
             spec = JointSpec("hinge", child, parent=parent)
         else:
             beam = beam_ref(r.required(j, "beam", key), f"{key}.beam")
-            at = r.vector(j.get("at", [0.0, 0.0]), f"{key}.at")
+            at = r.vector(j.get("at", [0.0, 0.0]), f"{key}.at", "joints.at")
             rotation = {}
             if kind == "clamp":
                 rot = j.get("rotation", {"kind": "constant"})
@@ -241,10 +421,11 @@ def parse_scene(text: str, path="<scene>") -> Scene:
                     r.fail(f"{key}.rotation", "must be a table such as { kind = \"spin-up\", omega = 4.0, ramp_time = 15.0 }")
                 rkind = r.string(rot.get("kind", "constant"), f"{key}.rotation.kind", tuple(ROTATION_KEYS))
                 r.table(rot, f"{key}.rotation", ROTATION_KEYS[rkind])
-                rotation = {"kind": rkind, "theta0": r.number(rot.get("theta0", 0.0), f"{key}.rotation.theta0")}
+                rotation = {"kind": rkind, "theta0": r.number(rot.get("theta0", 0.0), f"{key}.rotation.theta0",
+                                                              "joints.rotation.theta0")}
                 for k in sorted(ROTATION_KEYS[rkind] - {"kind", "theta0"}):
                     rotation[k] = r.number(r.required(rot, k, f"{key}.rotation"), f"{key}.rotation.{k}",
-                                           positive=k in ("ramp_time", "frequency"))
+                                           f"joints.rotation.{k}")
             spec = JointSpec(kind, beam, at=at, rotation=rotation)
         if spec.beam in held:
             r.fail(key, f"beam {spec.beam!r} is already held at its first end by joints[{held[spec.beam]}]")
@@ -263,43 +444,31 @@ def parse_scene(text: str, path="<scene>") -> Scene:
             seen.add(b)
             b = parent_of[b]
 
+    loads_raw = raw.get("loads", [])
+    if not isinstance(loads_raw, list):
+        r.fail("loads", "must be a list of [[loads]] tables")
     loads = []
-    for i, ld in enumerate(raw.get("loads", [])):
+    for i, ld in enumerate(loads_raw):
         key = f"loads[{i}]"
         r.table(ld, key, set(LOAD_KEYS))
         loads.append(LoadSpec(beam=beam_ref(r.required(ld, "beam", key), f"{key}.beam"),
                               end=r.string(ld.get("end", "tip"), f"{key}.end", ("tip", "root")),
-                              force=r.vector(ld.get("force", [0.0, 0.0]), f"{key}.force"),
-                              moment=r.number(ld.get("moment", 0.0), f"{key}.moment"),
-                              ramp_time=r.number(ld.get("ramp_time", 0.0), f"{key}.ramp_time", non_negative=True)))
+                              force=r.vector(ld.get("force", [0.0, 0.0]), f"{key}.force", "loads.force"),
+                              moment=r.number(ld.get("moment", 0.0), f"{key}.moment", "loads.moment"),
+                              ramp_time=r.number(ld.get("ramp_time", 0.0), f"{key}.ramp_time", "loads.ramp_time")))
 
     out = r.table(raw.get("output", {}), "output", {"probes"})
-    probes = out.get("probes", [0.5])
-    if not isinstance(probes, list) or not probes:
-        r.fail("output.probes", "must be a list of positions along each beam as fractions of its length")
-    probes = tuple(r.number(x, f"output.probes[{i}]") for i, x in enumerate(probes))
-    for i, x in enumerate(probes):
-        if not 0.0 <= x <= 1.0:
-            r.fail(f"output.probes[{i}]", f"{x} must lie in [0, 1] (a fraction of the beam length)")
+    probes = tuple(r.number_list(out.get("probes", [0.5]), "output.probes", "output.probes", MAX_PROBES,
+                                 "positions along each beam as fractions of its length"))
 
-    modal = r.table(raw.get("modal", {}), "modal", set(MODAL_SPECS))
-    checked = {}
-    for k, v in modal.items():
-        try:
-            checked[k] = validate_option(k, v)
-        except OptionError as e:
-            r.fail(f"modal.{k}", e.message)
-    try:
-        ModalOptions(**checked)                 # options that are each valid but not together
-    except OptionError as e:
-        r.fail(f"modal.{e.key}", e.message)
-    fem = r.table(raw.get("fem", {}), "fem", set(raw.get("fem", {})))
-    acceptance = _acceptance(r, raw.get("acceptance", {}), len(beams))
+    modal = _modal(r, raw.get("modal", {}))
+    fem = _fem(r, raw.get("fem", {}))
+    _memory_check(r, samples, beams, probes, fem)
+    _fem_steps(r, interval, fem)
+    acceptance = _acceptance(r, raw.get("acceptance", {}), beams, probes)
     report = r.table(raw.get("report", {}), "report", {"pictures_at"})
-    pictures = report.get("pictures_at", [duration / 4, duration / 2, duration])
-    if not isinstance(pictures, list) or not pictures:
-        r.fail("report.pictures_at", "must be a list of instants (s) at which to draw the beams")
-    pictures = [r.number(x, f"report.pictures_at[{i}]", non_negative=True) for i, x in enumerate(pictures)]
+    pictures = r.number_list(report.get("pictures_at", [duration / 4, duration / 2, duration]), "report.pictures_at",
+                             "report.pictures_at", MAX_PICTURES, "instants (s) at which to draw the beams")
     for i, x in enumerate(pictures):
         if x > duration:
             r.fail(f"report.pictures_at[{i}]", f"{x} lies after the end of the run (scene.duration = {duration})")
@@ -307,4 +476,4 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     pictures = tuple(sorted({round(x / interval) * interval for x in pictures}))
     return Scene(picture_times=pictures, path=str(path), text=text, title=title, duration=duration, output_interval=interval,
                  gravity=gravity, beams=tuple(beams), joints=tuple(joints), loads=tuple(loads), probes=probes,
-                 modal=checked, fem=dict(fem), acceptance=dict(acceptance))
+                 modal=modal, fem=fem, acceptance=acceptance)

@@ -1,34 +1,18 @@
 """A scene becomes the finite-element reference's inputs: a System and FEOptions."""
 from __future__ import annotations
 
-from dataclasses import fields
-
 import fem_reference as fe
 
 from .histories import rotation_history
-from .scene import Scene, SceneError
-
-
-def fem_option_names() -> set[str]:
-    return {f.name for f in fields(fe.FEOptions)}
+from .scene import Scene, SceneError, fem_options_from
 
 
 def fem_options(scene: Scene, **overrides) -> fe.FEOptions:
-    values = {**scene.fem, **overrides}
-    resolution = values.pop("resolution", "default")
-    allowed = fem_option_names() | {"resolution"}
-    for key, value in values.items():
-        if key not in allowed:
-            raise SceneError(scene.path, f"fem.{key}", f"unknown option; allowed: {', '.join(sorted(allowed))}")
-        default = getattr(fe.FEOptions, key, None)
-        if isinstance(default, bool) != isinstance(value, bool) or (
-                isinstance(default, (int, float)) and not isinstance(value, (int, float))):
-            raise SceneError(scene.path, f"fem.{key}", f"{value!r} must be of the type of its default {default!r}")
-    if resolution == "reference":
-        return fe.FEOptions.reference_resolution(**values)
-    if resolution != "default":
-        raise SceneError(scene.path, "fem.resolution", f"{resolution!r} is not allowed; choose default or reference")
-    return fe.FEOptions(**values)
+    """The scene's [fem] options (checked when it loaded), with overrides checked by the same table."""
+    try:
+        return fem_options_from({**scene.fem, **overrides})
+    except fe.OptionError as e:
+        raise SceneError(scene.path, f"fem.{e.key}", e.message) from None
 
 
 def fem_system(scene: Scene) -> fe.System:

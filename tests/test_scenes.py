@@ -18,9 +18,9 @@ def test_shipped_scenes_load():
 
 @pytest.mark.parametrize("edit, key, words", [
     (lambda s: s.replace("length = 1.0", "lenght = 1.0"), "beams[0].lenght", "unknown key"),
-    (lambda s: s.replace("length = 1.0", "length = -1.0"), "beams[0].length", "> 0"),
+    (lambda s: s.replace("length = 1.0", "length = -1.0"), "beams[0].length", "0 < x <= 1000 m"),
     (lambda s: s.replace("length = 1.0", 'length = "long"'), "beams[0].length", "number"),
-    (lambda s: s.replace("grid = [20, 10]", "grid = [20, 0]"), "modal.grid", "n2 >= 1"),
+    (lambda s: s.replace("grid = [20, 10]", "grid = [20, 0]"), "modal.grid", "1 <= n1, n2"),
     (lambda s: s.replace('axial = "dynamic"', 'axial = "wobbly"'), "modal.axial", "quasi-static"),
     (lambda s: s.replace('beam = "link"', 'beam = "missing"'), "joints[0].beam", "names no beam"),
     (lambda s: s.replace("duration = 2.0", ""), "scene.duration", "required"),
@@ -42,7 +42,10 @@ def test_beam_without_joint_is_refused():
         parse_scene(text, "x.toml")
 
 
-def test_readme_documents_every_modal_option():
-    from modal_model.options import documentation
+def test_readme_documents_every_option_and_range():
+    from comparisons.scene import ranges_documentation
+    from fem_reference.options import documentation as fem_documentation
+    from modal_model.options import documentation as modal_documentation
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
-    assert documentation() in readme
+    for table in (modal_documentation(), fem_documentation(), ranges_documentation()):
+        assert table in readme

@@ -1,0 +1,82 @@
+"""The names every part of the harness shares: result columns (MODEL.md section 4), the
+metrics of a comparison, and the acceptance keys that bound them.
+
+Imports nothing of the harness, so scene reading, metrics, comparisons and pages can all
+import it without a cycle.
+"""
+from __future__ import annotations
+
+# per beam i, suffix _i; the midspan quantities are the probe at x = 0.5 under their own names
+SECTION4 = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
+PLASTIC = ("eps_p_bot", "eps_p_top")
+PROBED = ("w", "M", "eps_p_bot", "eps_p_top")          # recorded at every probe of [output] probes
+MIDSPAN = 0.5
+ENERGIES = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total")
+
+# the metrics of one compared column (metrics.compare_series fills a row of these)
+ROW_KEYS = ("quantity", "grid", "max_abs", "max_rel", "rms_abs", "rms_rel",
+            "mean_ref", "mean_model", "mean_error",
+            "decay_ref", "decay_model", "freq_ref_hz", "freq_model_hz", "freq_diff_hz",
+            "peak_time_ref", "peak_time_model", "peak_time_shift",
+            "growth_time_ref", "growth_time_model", "growth_time_shift", "notes")
+METRIC_KEYS = tuple(k for k in ROW_KEYS if k not in ("quantity", "grid", "notes"))
+# a model's own energy balance, as the metrics of the quantity "energy"
+ENERGY_QUANTITY = "energy"
+ENERGY_METRICS = ("modal_abs_residual", "modal_rel_residual", "fem_abs_residual", "fem_rel_residual")
+
+
+def probe_tag(x: float) -> str:
+    return "mid" if x == MIDSPAN else f"at_{x:g}"
+
+
+def probe_column(quantity: str, x: float, beam: int) -> str:
+    """The column of a probed quantity ("w", "M", "eps_p_bot", "eps_p_top") at fraction x of beam (from 1)."""
+    if quantity not in PROBED:
+        raise ValueError(f"{quantity!r} is not probed; the probed quantities are {', '.join(PROBED)}")
+    if x == MIDSPAN:
+        return f"{quantity}_{beam}" if quantity in PLASTIC else f"{quantity}_mid_{beam}"
+    return f"{quantity}_{probe_tag(x)}_{beam}"
+
+
+def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True) -> list[str]:
+    """The compared columns of one beam (from 1): angle, angular velocity, and each probe's
+    deflection, moment and (for a beam that can yield) plastic strains."""
+    cols = [f"theta_{beam}", f"omega_{beam}"]
+    for x in (MIDSPAN, *(p for p in probes if p != MIDSPAN)):
+        cols += [probe_column(q, x, beam) for q in PROBED if plastic or q not in PLASTIC]
+    return cols
+
+
+def split_column(column: str) -> tuple[str, int]:
+    """("w_at_0.25", 1) for "w_at_0.25_1": the quantity and the beam number."""
+    quantity, _, index = column.rpartition("_")
+    if not quantity or not index.isdigit():
+        raise ValueError(f"{column!r} is not a per-beam column '<quantity>_<beam>'")
+    return quantity, int(index)
+
+
+def split_acceptance_key(key: str) -> tuple[str, str]:
+    """("w_at_0.25_1", "max_rel") for "w_at_0.25_1.max_rel": split at the last dot, so that
+    probe columns, whose names hold a dot, work. ValueError without a dot."""
+    quantity, dot, metric = key.rpartition(".")
+    if not dot or not quantity:
+        raise ValueError(f"{key!r} is not '<quantity>.<metric>'")
+    return quantity, metric
+
+
+def acceptance_problem(key: str, quantities) -> str | None:
+    """Why an acceptance key cannot be checked against these compared quantities, or None."""
+    try:
+        quantity, metric = split_acceptance_key(key)
+    except ValueError as e:
+        return f"{e}; write for example \"w_mid_1.max_rel\" = 0.1"
+    if quantity == ENERGY_QUANTITY:
+        if metric not in ENERGY_METRICS:
+            return f"unknown energy metric {metric!r}; choose one of {', '.join(ENERGY_METRICS)}"
+        return None
+    if quantity not in quantities:
+        return (f"unknown quantity {quantity!r}; write \"<quantity>.<metric>\" with a quantity among "
+                f"{', '.join(quantities)} or {ENERGY_QUANTITY}")
+    if metric not in METRIC_KEYS:
+        return f"unknown metric {metric!r}; choose one of {', '.join(METRIC_KEYS)}"
+    return None
