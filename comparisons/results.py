@@ -1,18 +1,29 @@
 """Result files: one self-describing HDF5 file per run, and a small API to read them back.
 
-Layout:
-    /            attrs: format, format_version, model, version, scene, title, status, t_fail
-    /scene.toml  the scene file's text, as run
+Layout (format version 2):
+    /            attrs: format, format_version, model, version, analysis, scene, scene_path, title,
+                 scene_sha256, duration, output_interval, status, t_fail, attrs_sha256
+    /scene.toml  the scene file's text, as run (UTF-8 bytes, uint8)
     /options     attrs: the model's option values (JSON in attr "json" too)
     /stats       attrs: wall_time, steps, rhs or Newton counts, ...
     /metadata    attr "json": model-specific notes
     /t           output times (s)
     /series/NAME one dataset per column of MODEL.md section 4 (SI units)
     /snapshots   beam shapes at the picture instants (comparisons/snapshots.py), if kept
+
+Every dataset carries HDF5's Fletcher-32 checksum per chunk, and ``attrs_sha256`` is the
+sha256 of every attribute and of the list of objects with their shapes, so damage to the
+data, the attributes or the layout is found when the file is read, not taken for numbers.
+A file is written under a unique temporary name in its folder and renamed into place:
+readers and concurrent writers only ever see a whole file.
 """
 from __future__ import annotations
 
+import hashlib
 import json
+import os
+import secrets
+import tempfile
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -23,7 +34,20 @@ import numpy as np
 from . import snapshots as snapshot_layout
 
 FORMAT = "beamval-result"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+DIGEST_ATTR = "attrs_sha256"
+ANALYSES = ("dynamic", "static")
+
+
+class ResultError(ValueError):
+    """A result file that cannot be written, read or used as asked; names the file and the fix."""
+
+    def __init__(self, path, message: str):
+        self.path, self.message = str(path), message
+        super().__init__(f"{path}: {message}")
+
+    def __reduce__(self):                    # raised in report worker processes and sent back
+        return type(self), (self.path, self.message)
 
 
 def suite_version() -> str:
@@ -33,33 +57,142 @@ def suite_version() -> str:
         return "unknown"
 
 
-def write_result(path, *, model: str, scene, t, series: dict, options: dict, stats: dict, metadata: dict,
-                 status: str = "ok", t_fail=None, snapshots: dict | None = None) -> Path:
+def scene_sha256(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# ---------------------------------------------------------------- writing
+
+def check_writable(path) -> Path:
+    """Refuse, before any computing, a result path that could not be written at the end."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".part")
-    with h5py.File(tmp, "w") as f:
-        f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, model=model, version=suite_version(),
-                       scene=scene.name, title=scene.title, status=status,
-                       t_fail=np.nan if t_fail is None else float(t_fail))
-        f.create_dataset("scene.toml", data=scene.text)
-        g = f.create_group("options")
-        g.attrs["json"] = json.dumps(options)
-        for k, v in options.items():
-            g.attrs[k] = v if not isinstance(v, (list, tuple)) else np.asarray(v)
-        s = f.create_group("stats")
-        for k, v in stats.items():
-            s.attrs[k] = v
-        f.create_group("metadata").attrs["json"] = json.dumps(metadata, default=str)
-        f.create_dataset("t", data=np.asarray(t, float))
-        ser = f.create_group("series")
-        for k, v in series.items():
-            ser.create_dataset(k, data=np.asarray(v, float))
-        if snapshots:
-            snapshot_layout.write(f.create_group("snapshots"), snapshots)
-    tmp.replace(path)
+    if path.is_dir():
+        raise ResultError(path, "is a folder; give a file name for the result, such as "
+                                f"{path / 'scene.model.h5'}")
+    for up in path.parents:
+        if up.exists():
+            if not up.is_dir():
+                raise ResultError(path, f"cannot be created: {up} is a file, not a folder; "
+                                        "choose another output path")
+            break
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ResultError(path, f"its folder {path.parent} cannot be created ({e.strerror}); "
+                                "choose another output path") from None
+    try:
+        fd, probe = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".check")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise ResultError(path, f"its folder {path.parent} is not writable ({e.strerror}); "
+                                "choose another output path or make the folder writable") from None
     return path
 
+
+class _Checksummed:
+    """A group whose datasets are all created with Fletcher-32, for writers that know nothing of it."""
+
+    def __init__(self, group):
+        self._group = group
+        self.attrs = group.attrs
+
+    def create_dataset(self, name, data):
+        return self._group.create_dataset(name, data=np.asarray(data), fletcher32=True)
+
+    def create_group(self, name):
+        return _Checksummed(self._group.create_group(name))
+
+
+def _plain(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, bytes):
+        return value.decode("utf-8", "replace")
+    return value
+
+
+def _attrs_digest(f: h5py.File) -> str:
+    """sha256 of every attribute and of every object's name, kind, shape and dtype (HDF5 has no
+    checksum of its own for attributes in the default file format)."""
+    entries = []
+
+    def add(name, obj):
+        shape = [list(obj.shape), str(obj.dtype)] if isinstance(obj, h5py.Dataset) else "group"
+        attrs = sorted((k, _plain(v)) for k, v in obj.attrs.items() if not (name == "/" and k == DIGEST_ATTR))
+        entries.append([name, shape, attrs])
+
+    add("/", f)
+    f.visititems(add)
+    return hashlib.sha256(json.dumps(entries, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def write_result(path, *, model: str, scene, t, series: dict, options: dict, stats: dict, metadata: dict,
+                 status: str = "ok", t_fail=None, snapshots: dict | None = None,
+                 analysis: str = "dynamic") -> Path:
+    """Write a whole result file at ``path``; when two runs write the same path, the later wins whole."""
+    if analysis not in ANALYSES:
+        raise ValueError(f"unknown analysis {analysis!r}; one of {', '.join(ANALYSES)}")
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ResultError(path, f"its folder cannot be created ({e.strerror}); choose another output path") from None
+    # a name of its own: two writers of one path must not share (or lock) one temporary file
+    tmp = path.parent / f"{path.name}.{os.getpid()}.{secrets.token_hex(6)}.part"
+    try:
+        with h5py.File(tmp, "x") as f:
+            f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, model=model, version=suite_version(),
+                           analysis=analysis, scene=scene.name, scene_path=str(scene.path), title=scene.title,
+                           scene_sha256=scene_sha256(scene.text), duration=float(scene.duration),
+                           output_interval=float(scene.output_interval), status=status,
+                           t_fail=np.nan if t_fail is None else float(t_fail))
+            root = _Checksummed(f)
+            root.create_dataset("scene.toml", np.frombuffer(scene.text.encode(), dtype=np.uint8))
+            g = f.create_group("options")
+            g.attrs["json"] = json.dumps(options)
+            for k, v in options.items():
+                g.attrs[k] = v if not isinstance(v, (list, tuple)) else np.asarray(v)
+            s = f.create_group("stats")
+            for k, v in stats.items():
+                s.attrs[k] = v
+            f.create_group("metadata").attrs["json"] = json.dumps(metadata, default=str)
+            root.create_dataset("t", np.asarray(t, float))
+            ser = root.create_group("series")
+            for k, v in series.items():
+                ser.create_dataset(k, np.asarray(v, float))
+            if snapshots:
+                snapshot_layout.write(root.create_group("snapshots"), snapshots)
+            f.attrs[DIGEST_ATTR] = _attrs_digest(f)
+        _fsync(tmp)
+        os.replace(tmp, path)
+    except BaseException as e:
+        tmp.unlink(missing_ok=True)
+        if isinstance(e, OSError):
+            raise ResultError(path, f"cannot be written ({e}); check the folder's space and permissions, "
+                                    "or choose another output path") from None
+        raise
+    _fsync(path.parent)
+    return path
+
+
+def _fsync(path: Path) -> None:
+    """Data on disk before the rename (and the rename itself), so a crash leaves the old file or the new."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass                               # some file systems cannot sync a folder
+    finally:
+        os.close(fd)
+
+
+# ---------------------------------------------------------------- reading
 
 @dataclass
 class Result:
@@ -82,22 +215,100 @@ class Result:
     def __getitem__(self, name) -> np.ndarray:
         return self.t if name == "t" else self.series[name]
 
+    @property
+    def scene_sha256(self) -> str:
+        return self.attrs.get("scene_sha256", "")
+
+    @property
+    def analysis(self) -> str:
+        return self.attrs.get("analysis", "dynamic")
+
+    @property
+    def t_end(self) -> float:
+        return float(self.t[-1]) if len(self.t) else 0.0
+
+
+def _rerun(path, model=None) -> str:
+    return f"re-run the model to write it anew (beamval run SCENE --model {model or 'MODEL'} --out {path})"
+
 
 def read_result(path) -> Result:
-    with h5py.File(path, "r") as f:
-        if f.attrs.get("format") != FORMAT:
-            raise ValueError(f"{path}: not a {FORMAT} file")
-        attrs = {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()}
-        t_fail = attrs.get("t_fail")
-        return Result(
-            path=str(path), model=attrs["model"], status=attrs["status"],
-            t_fail=None if t_fail is None or np.isnan(t_fail) else float(t_fail),
-            t=f["t"][()], series={k: f["series"][k][()] for k in f["series"]},
-            options=json.loads(f["options"].attrs["json"]),
-            stats={k: (v.item() if hasattr(v, "item") else v) for k, v in f["stats"].attrs.items()},
-            metadata=json.loads(f["metadata"].attrs["json"]),
-            scene_text=f["scene.toml"][()].decode() if isinstance(f["scene.toml"][()], bytes) else f["scene.toml"][()],
-            attrs=attrs, snapshots=snapshot_layout.read(f["snapshots"]) if "snapshots" in f else None)
+    """Read a whole result file, every dataset at once, so that damage is found here and not later.
+
+    Raises ResultError, naming the file and the fix, for a missing, empty, truncated, damaged,
+    foreign or other-version file."""
+    path = Path(path)
+    if not path.exists():
+        raise ResultError(path, "no such result file")
+    if path.is_dir():
+        raise ResultError(path, "is a folder, not a result file")
+    if not os.access(path, os.R_OK):
+        raise ResultError(path, "cannot be read: permission denied; make it readable or copy it elsewhere")
+    size = path.stat().st_size
+    if size == 0:
+        raise ResultError(path, f"is empty (0 bytes), not a result file; {_rerun(path)}")
+    try:
+        if not h5py.is_hdf5(path):
+            raise ResultError(path, f"is not an HDF5 file, so not a {FORMAT} file; give a file written by beamval run")
+        with h5py.File(path, "r") as f:
+            return _read(f, path)
+    except ResultError:
+        raise
+    except Exception as e:               # h5py's errors for damage come as OSError, KeyError, ValueError, ...
+        why = " ".join(str(e).split()) or type(e).__name__
+        what = "is truncated" if "truncated" in why else "is damaged"
+        raise ResultError(path, f"{what} and cannot be read ({size} bytes; {why}); {_rerun(path)}") from None
+
+
+def _read(f: h5py.File, path: Path) -> Result:
+    fmt = _plain(f.attrs.get("format"))
+    if fmt != FORMAT:
+        raise ResultError(path, f"is an HDF5 file but not a {FORMAT} file (its 'format' attribute is "
+                                f"{fmt!r}); give a file written by beamval run")
+    found = _plain(f.attrs.get("format_version"))
+    model = _plain(f.attrs.get("model"))
+    rerun = _rerun(path, model if isinstance(model, str) else None)
+    if not isinstance(found, int):
+        raise ResultError(path, f"has no valid format_version attribute ({found!r}); {rerun}")
+    if found > FORMAT_VERSION:
+        raise ResultError(path, f"was written by a newer beamval (result format version {found}; this one reads "
+                                f"version {FORMAT_VERSION}); update beamval to read it")
+    if found < FORMAT_VERSION:
+        raise ResultError(path, f"is result format version {found}, written before results carried checksums "
+                                f"and what they were computed from; this beamval reads version "
+                                f"{FORMAT_VERSION}: {rerun}")
+    if _plain(f.attrs.get(DIGEST_ATTR)) != _attrs_digest(f):
+        raise ResultError(path, "is damaged: its attributes or list of datasets (model, options, stats, "
+                                f"metadata, provenance) do not match their recorded sha256; {rerun}")
+    data = {}
+
+    def load(name, obj):
+        if not isinstance(obj, h5py.Dataset):
+            return
+        if not obj.fletcher32:
+            raise ResultError(path, f"dataset /{name} carries no checksum, so the file was not written by "
+                                    f"beamval or was altered; {rerun}")
+        try:
+            data[name] = obj[()]
+        except OSError as e:
+            raise ResultError(path, f"is damaged: dataset /{name} fails its Fletcher-32 checksum "
+                                    f"({' '.join(str(e).split())}); {rerun}") from None
+
+    f.visititems(load)
+    scene_text = data["scene.toml"].tobytes().decode("utf-8")
+    if scene_sha256(scene_text) != f.attrs["scene_sha256"]:
+        raise ResultError(path, f"is damaged: its scene text does not match its recorded sha256; {rerun}")
+    attrs = {k: _plain(v) for k, v in f.attrs.items()}
+    t_fail = attrs.get("t_fail")
+    return Result(
+        path=str(path), model=attrs["model"], status=attrs["status"],
+        t_fail=None if t_fail is None or np.isnan(t_fail) else float(t_fail),
+        t=data["t"], series={k: data[f"series/{k}"] for k in f["series"]},
+        options=json.loads(f["options"].attrs["json"]),
+        stats={k: _plain(v) for k, v in f["stats"].attrs.items()},
+        metadata=json.loads(f["metadata"].attrs["json"]),
+        scene_text=scene_text, attrs=attrs,
+        snapshots=snapshot_layout.read(f["snapshots"]) if "snapshots" in f else None)
 
 
 SECTION4_ORDER = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
