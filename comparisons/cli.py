@@ -30,7 +30,11 @@ def _run(args) -> int:
 
 
 def _export(args) -> int:
-    res = results.read_result(args.result)
+    try:
+        res = results.read_result(args.result)
+    except results.ResultError as e:
+        print(f"beamval: {e}", file=sys.stderr)
+        return 2
     results.export_csv(res, args.csv)
     print(f"{args.csv}: {len(res.t)} rows, columns {', '.join(results.export_columns(res))}")
     return 0
@@ -55,21 +59,33 @@ def _bench(args) -> int:
 def _compare(args) -> int:
     from . import compare
     from .parallel import Task, cost, run_tasks
+    from .provenance import check_pair
 
     scene = load_scene(args.scene)
     paths = {"modal": args.modal_result, "fem": args.fem_result}
     missing = [m for m in MODELS if not paths[m]]
-    if missing:
-        tasks = [Task(str(scene.path), m, str(Path(args.out) / f"{scene.name}.{m}.h5")) for m in missing]
-        outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
-                                jobs=min(args.jobs, len(tasks)), progress=not args.quiet)
-        for t, o in zip(tasks, outcomes):
-            if o.status.startswith("error"):
-                print(f"{args.scene}: {t.model} run failed: {o.message}", file=sys.stderr)
-                return 1
-            paths[t.model] = t.out
-    cmp = compare.compare_results(scene, results.read_result(paths["modal"]), results.read_result(paths["fem"]))
-    print(f"{scene.title}: modal {paths['modal']} against FE {paths['fem']} ({cmp.grid})")
+    try:
+        if missing:
+            tasks = [Task(str(scene.path), m, str(Path(args.out) / f"{scene.name}.{m}.h5")) for m in missing]
+            for t in tasks:
+                results.check_writable(t.out)
+            outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
+                                    jobs=min(args.jobs, len(tasks)), progress=not args.quiet)
+            for t, o in zip(tasks, outcomes):
+                if o.status.startswith("error"):
+                    print(f"{args.scene}: {t.model} run failed: {o.message}", file=sys.stderr)
+                    return 1
+                paths[t.model] = t.out
+        modal, fem = results.read_result(paths["modal"]), results.read_result(paths["fem"])
+        forced = check_pair(scene, modal, fem, force=args.force)
+    except results.ResultError as e:
+        print(f"beamval: {e}", file=sys.stderr)
+        return 2
+    for w in forced:
+        print(f"warning: {w}", file=sys.stderr)
+    cmp = compare.compare_results(scene, modal, fem)
+    print(f"{scene.title}: modal {paths['modal']} against FE {paths['fem']} ({cmp.grid})"
+          + (f" (forced: {'; '.join(forced)})" if forced else ""))
     print(compare.format_table(cmp))
     print(compare.format_failures(cmp))
     for name, r in (("modal", cmp.modal), ("fem", cmp.fem)):
@@ -84,7 +100,7 @@ def _report(args) -> int:
     from .bench import PAPER_SCENES, scenes_dir
 
     paths = args.scenes or [str(scenes_dir() / f"{name}.toml") for name in PAPER_SCENES]
-    index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet)
+    index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
     print(f"written {index}")
     return 0
 
@@ -101,6 +117,8 @@ def parser() -> argparse.ArgumentParser:
     e = sub.add_parser("export", help="write a result file's time series as CSV (MODEL.md section 4 columns)")
     e.add_argument("result")
     e.add_argument("--csv", required=True)
+    e.add_argument("--force", action="store_true", help="no effect: export checks only the file's own integrity "
+                                                         "(checksums, format), which is never overridden")
     e.set_defaults(func=_export)
     b = sub.add_parser("bench", help="wall seconds per simulated second on the paper's scenes")
     b.add_argument("--model", choices=MODELS, default="modal")
@@ -116,6 +134,8 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--out", default="results", help="folder for the result files of the runs (default results)")
     c.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
+    c.add_argument("--force", action="store_true", help="compare results that do not match the scene (another "
+                                                         "or edited scene, swapped models, a shorter run), with warnings")
     c.set_defaults(func=_compare)
     rp = sub.add_parser("report", help="run both models on scenes (default: the paper's four) and write the "
                                        "HTML validation report")
@@ -123,6 +143,8 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("--out", default="reports", help="report folder (default reports)")
     rp.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
     rp.add_argument("--quiet", action="store_true", help="no progress bar")
+    rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
+                                                          "with warnings")
     rp.set_defaults(func=_report)
     return p
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import compare, figures, html, metrics
 from .parallel import Task, cost, run_tasks
-from .results import read_result
+from .provenance import read_pair
 from .scene import Scene, load_scene
 
 MODELS = ("fem", "modal")
@@ -39,7 +39,7 @@ def result_path(data: Path, scene: Scene, model: str) -> Path:
 PAGE_COST = 8.0          # a page's figures and pictures, in the units of parallel.cost
 
 
-def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True) -> Path:
+def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False) -> Path:
     """Run, compare and write; returns the index page. Scenes are all validated before any run.
 
     A scene's page is built by the same workers as soon as its two runs are in, while the
@@ -61,11 +61,11 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True) 
         runs = done.setdefault(outcome.task.scene_path, {})
         runs[outcome.task.model] = outcome
         if len(runs) == len(MODELS):
-            return write_scene_page, (outcome.task.scene_path, str(out), runs), PAGE_COST
+            return write_scene_page, (outcome.task.scene_path, str(out), runs, force), PAGE_COST
         return None
 
     run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
-    pages = [_scene_summary(s, data, done[str(s.path)]) for s in scenes]
+    pages = [_scene_summary(s, data, done[str(s.path)], force, warn=True) for s in scenes]
     claims = paper_claims([p for p in pages if p.comparison is not None])
     index = out / "index.html"
     index.write_text(_index(pages, claims, time.perf_counter() - t0))
@@ -76,19 +76,20 @@ def _problem(outcomes: dict) -> str:
     return "; ".join(f"{MODEL_TITLES[m]}: {o.message}" for m, o in outcomes.items() if o.status.startswith("error"))
 
 
-def _scene_summary(scene: Scene, data: Path, outcomes: dict) -> ScenePage:
+def _scene_summary(scene: Scene, data: Path, outcomes: dict, force: bool = False, warn: bool = False) -> ScenePage:
     """The comparison again, in this process (cheap: metrics only), for the index and the claims."""
     problem = _problem(outcomes)
     cmp = None
     if not problem:
-        cmp = compare.compare_results(scene, *(read_result(result_path(data, scene, m)) for m in ("modal", "fem")))
+        cmp = compare.compare_results(scene, *read_pair(scene, result_path(data, scene, "modal"),
+                                                        result_path(data, scene, "fem"), force, warn))
     return ScenePage(scene, f"{scene.name}.html", cmp, outcomes, problem)
 
 
-def write_scene_page(scene_path: str, out_dir: str, outcomes: dict) -> str:
+def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool = False) -> str:
     """One scene's page from its result files (runs in a worker process)."""
     scene, out = load_scene(scene_path), Path(out_dir)
-    page = _scene_summary(scene, out / "data", outcomes)
+    page = _scene_summary(scene, out / "data", outcomes, force)      # its warnings are printed by build
     (out / page.file).write_text(_scene_html(page, out / "data"))
     return page.file
 

@@ -1,0 +1,73 @@
+"""Whether result files were computed from the scene they are about to be compared on.
+
+A result records the sha256 of its scene text, its model, the analysis, the scene's duration
+and whether it ran to the end (comparisons/results.py). A comparison of results from another
+or an edited scene, of swapped models, of one file as both models or of a run cut short while
+calling itself complete would look like a finding about the models; it is refused unless
+forced, and when forced the reasons are returned to be shown with the output.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+from .results import Result, ResultError, read_result, scene_sha256
+
+FIX = "Re-run the model on this scene, or pass --force to use the files anyway"
+
+
+def mismatches(result: Result, scene, model: str, analysis: str = "dynamic") -> list[str]:
+    """Why ``result`` is not the ``model`` run of ``scene``: one sentence per reason, naming the file."""
+    reasons = []
+    expected = scene_sha256(scene.text)
+    if result.scene_sha256 != expected:
+        reasons.append(f"{result.path} was computed from another scene or an edited one (scene "
+                       f"{result.attrs.get('scene', '?')!r}, text sha256 {result.scene_sha256[:12]}; "
+                       f"{scene.path} has {expected[:12]})")
+    if result.model != model:
+        reasons.append(f"{result.path} holds a {result.model} result but is given as the {model} result")
+    if result.analysis != analysis:
+        reasons.append(f"{result.path} is a {result.analysis} analysis, not the {analysis} one asked for")
+    # a failed or interrupted run says so in its status and is compared up to its end
+    if result.status == "ok" and result.t_end < scene.duration - 0.5 * scene.output_interval:
+        reasons.append(f"{result.path} ends at t = {result.t_end:.6g} s with status ok, but the scene runs "
+                       f"to {scene.duration:.6g} s (a shorter run)")
+    return reasons
+
+
+def _settle(scene, reasons: list[str], force: bool) -> list[str]:
+    if reasons and not force:
+        raise ResultError(scene.path, "results do not match this scene: " + "; ".join(reasons) + f". {FIX}")
+    return reasons
+
+
+def check_against_scene(result: Result, scene, model: str, force: bool = False,
+                        analysis: str = "dynamic") -> list[str]:
+    """Refuse (ResultError) a result that is not the ``model`` run of ``scene``; with ``force``,
+    return the reasons as warnings instead."""
+    return _settle(scene, mismatches(result, scene, model, analysis), force)
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.abspath(a) == os.path.abspath(b)
+
+
+def check_pair(scene, modal: Result, fem: Result, force: bool = False) -> list[str]:
+    """check_against_scene for both results, and refuse one file given as both models."""
+    reasons = []
+    if _same_file(modal.path, fem.path):
+        reasons.append(f"{modal.path} is given as both the modal and the FE result")
+    reasons += mismatches(modal, scene, "modal") + mismatches(fem, scene, "fem")
+    return _settle(scene, list(dict.fromkeys(reasons)), force)      # one file as both says its reasons once
+
+
+def read_pair(scene, modal_path, fem_path, force: bool = False, warn: bool = True) -> tuple[Result, Result]:
+    """Both results, read and checked against the scene; forced reasons printed as warnings."""
+    modal, fem = read_result(modal_path), read_result(fem_path)
+    for w in check_pair(scene, modal, fem, force):
+        if warn:
+            print(f"warning: {w}", file=sys.stderr)
+    return modal, fem
