@@ -73,7 +73,13 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     step and its status says when and why (raise_on_failure=True raises
     SimulationError carrying that result as .result instead). probes: positions along
     each beam (fractions of its length) for w, M and probe-fibre plastic strains; 0.5 is
-    always recorded under the MODEL.md names, others as w_at_x_i, M_at_x_i, ..."""
+    always recorded under the MODEL.md names, others as w_at_x_i, M_at_x_i, ...
+
+    progress(t, t_end) is called after every compiled chunk (at most 2000 steps, or one output
+    interval if longer). One that raises StopIteration (scipy.optimize's convention for a
+    callback that ends a minimisation) stops the run there: the result holds everything up to
+    that t, as for a failure, with status "stopped at t = ... s by the caller" and t_fail = t
+    (raise_on_failure does not raise for it). Raised at the end of the run, it changes nothing."""
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)
@@ -132,7 +138,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     record(0.0)
     stats = {"step_cuts": 0, "rejected_steps": 0}
     status, t_fail = "ok", None
-    last_progress = wall0
+    failed = False
     n_done = 0                       # steps of size dt completed
     t_now = 0.0
     chunk_max = max(stride, (2000 // stride) * stride)
@@ -149,24 +155,31 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                 status = (f"failed at t = {t_now:.6g} s: Newton did not converge after "
                           f"{options.max_step_cuts} step halvings (last residual {counters.last_residual[0]:.3e})")
                 t_fail = t_now
+                failed = True
                 break
             n_done += 1
             t_now = n_done * dt
             if n_done % stride == 0:
                 record(t_now)
-        if progress is not None:
-            now = time.perf_counter()
-            if now - last_progress > 0.25:
+        # every chunk, not every so many wall seconds: a chunk is where a stop can be honoured,
+        # and one takes a fraction of a second at the paper's resolutions
+        if progress is not None and n_done < n_steps:
+            try:
                 progress(t_now, n_steps * dt)
-                last_progress = now
-    if status != "ok":
+            except StopIteration:
+                status, t_fail = f"stopped at t = {t_now:.6g} s by the caller", t_now
+                break
+    if failed:
         # the failed attempt left its trial state in the section buffers: re-evaluate the
         # last converged state (from the committed history) before recording it
         model.evaluate(q, want_tangent=False)
-    if status != "ok" or n_done % stride != 0:
+    if failed or n_done % stride != 0:
         record(t_now)        # the last converged state ends the series
-    if progress is not None:
-        progress(t_now, n_steps * dt)
+    if progress is not None and status == "ok":
+        try:
+            progress(t_now, n_steps * dt)
+        except StopIteration:
+            pass             # nothing is left to stop
     wall = time.perf_counter() - wall0
 
     k = int(probes.count[0])
@@ -204,7 +217,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     extra = {"W_ext": W_ext.copy(), "V_grav_absolute": V.copy()}
     result = FEResult(t=rows[:, 0].copy(), series=series, stats=stats, status=status, t_fail=t_fail,
                       metadata=metadata, snapshots=snapshots, extra=extra)
-    if status != "ok" and raise_on_failure:
+    if failed and raise_on_failure:
         raise SimulationError(status, result)
     return result
 

@@ -197,6 +197,7 @@ def column_names(n_beams: int, probes) -> list[str]:
             tag = "mid" if x == 0.5 else f"at_{x:g}"
             names += [f"w_{tag}_{i}", f"M_{tag}_{i}", f"eps_p_bot_{i}" if x == 0.5 else f"eps_p_bot_{tag}_{i}",
                       f"eps_p_top_{i}" if x == 0.5 else f"eps_p_top_{tag}_{i}"]
+        names += [f"x_tip_{i}", f"y_tip_{i}"]
     return names + list(ENERGY_COLUMNS)
 
 
@@ -274,6 +275,11 @@ def simulate(system: System, duration: float, output_interval: float, options: M
              snapshot_times=()) -> ModalResult:
     """Run the modal model; a pure function of its inputs. ``progress(t, t_end)`` is called between chunks.
 
+    A ``progress`` that raises StopIteration (scipy.optimize's convention for a callback that
+    ends a minimisation) stops the run there: the result holds the samples up to that t, with
+    status "stopped at t = ... s by the caller" and t_fail = t (raise_on_failure does not raise
+    for it). Raised at the end of the run, it changes nothing.
+
     ``snapshot_times``: instants at which the deformed centre lines and the plastic strain
     along every beam are kept (``result.snapshots``) for pictures.
     """
@@ -305,6 +311,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     reports = list(duration * np.arange(1, chunks + 1) / chunks) if progress is not None else []
     pauses = _without_round_off_twins(reports + landings, duration)
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
+    stopped = False
     for t_pause in pauses:
         if t_pause <= t:
             continue
@@ -317,7 +324,10 @@ def simulate(system: System, duration: float, output_interval: float, options: M
                                                    i_sample, rows, opts.rtol, atol, h_max, 10**8, stats)
             t = float(state.t[0])
         if progress is not None:
-            progress(t, duration)
+            try:
+                progress(t, duration)
+            except StopIteration:
+                stopped = t < duration
         if status != integrators.OK:
             break
         due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
@@ -328,6 +338,8 @@ def simulate(system: System, duration: float, output_interval: float, options: M
             snaps["position"].append(positions)
             snaps["eps_p"].append(strains)
             snaps["x_ref"] = stations
+        if stopped:
+            break
     wall = time.perf_counter() - wall0
     names = column_names(len(system.beams), probes)
     kept = rows[:i_sample]
@@ -338,8 +350,9 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         t=t_samples[:i_sample].copy(), series=series,
         stats={"wall_time": wall, "steps": int(stats[0]), "rejected_steps": int(stats[1]),
                "rhs_evaluations": int(stats[2]), "wall_per_simulated_second": wall / max(t, 1e-300)},
-        status="ok" if status == integrators.OK else integrators.STATUS_TEXT[status],
-        t_fail=None if status == integrators.OK else float(t),
+        status=(integrators.STATUS_TEXT[status] if status != integrators.OK
+                else f"stopped at t = {t:.6g} s by the caller" if stopped else "ok"),
+        t_fail=float(t) if status != integrators.OK or stopped else None,
         metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes),
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
                   "E_grav datum": "global origin", "E_numerical": "not tracked (0): explicit Runge-Kutta has no designed dissipation; "
@@ -349,6 +362,6 @@ def simulate(system: System, duration: float, output_interval: float, options: M
                             "position": [np.array([p[b] for p in snaps["position"]]) for b in range(len(system.beams))],
                             "eps_p": [np.array([e[b] for e in snaps["eps_p"]]) for b in range(len(system.beams))],
                             "eps_p_meaning": "largest |eps_p| of the plastic cell column at each station"}
-    if not result.ok and raise_on_failure:
+    if not result.ok and not stopped and raise_on_failure:
         raise SimulationFailed(result)
     return result
