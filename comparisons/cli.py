@@ -8,7 +8,7 @@ from pathlib import Path
 from modal_model.options import OptionError
 
 from . import bench, results
-from .runs import MODELS, run_scene
+from .runs import MODELS, RunInterrupted, default_output, run_scene
 from .scene import SceneError, load_scene
 
 
@@ -16,10 +16,17 @@ def _run(args) -> int:
     if args.out and len(args.scenes) > 1:
         print("beamval run: --out names one file; give one scene with it", file=sys.stderr)
         return 2
+    scenes = [load_scene(path) for path in args.scenes]
+    for scene in scenes:                # every output, before the first run computes
+        results.check_writable(args.out or default_output(scene, args.model))
     status = 0
-    for path in args.scenes:
-        scene = load_scene(path)
-        out, res = run_scene(scene, args.model, out=args.out, progress=not args.quiet)
+    for k, (path, scene) in enumerate(zip(args.scenes, scenes)):
+        try:
+            out, res = run_scene(scene, args.model, out=args.out, progress=not args.quiet, signals=True)
+        except RunInterrupted as e:
+            rest = args.scenes[k + 1:]
+            print(f"{path}: {e}" + (f"; not run: {', '.join(rest)}" if rest else ""), file=sys.stderr)
+            return e.exit_code
         if res.status != "ok":
             print(f"{path}: {args.model} run stopped at t = {res.t_fail:.6g} s: {res.status}; "
                   f"the {len(res.t)} samples computed so far are in {out}", file=sys.stderr)
@@ -153,7 +160,7 @@ def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)
-    except (SceneError, OptionError) as e:
+    except (SceneError, OptionError, results.ResultError) as e:
         print(f"beamval: {e}", file=sys.stderr)
         return 2
 

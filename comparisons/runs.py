@@ -1,6 +1,7 @@
 """Running a model on a scene and keeping what it computed, also when it fails."""
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 from tqdm import tqdm
@@ -9,7 +10,7 @@ import json
 from dataclasses import asdict, is_dataclass
 
 from . import snapshots
-from .results import write_result
+from .results import check_writable, write_result
 from .scene import Scene
 from .to_fem import fem_options, run_fem
 from .to_modal import run_modal
@@ -23,25 +24,97 @@ def default_output(scene: Scene, model: str) -> Path:
     return Path("results") / f"{scene.name}.{model}.h5"
 
 
-def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_progress=None, **overrides):
+class RunInterrupted(Exception):
+    """SIGINT or SIGTERM came during run_scene(..., signals=True); what was computed is written at ``path``."""
+
+    def __init__(self, path: Path, result, model: str, signum: int):
+        self.path, self.result, self.signum = path, result, signum
+        self.signal_name = signal.Signals(signum).name
+        self.exit_code = 128 + signum              # the shell's code for a process ended by the signal
+        n = len(result.t)
+        if result.ok:
+            text = f"{self.signal_name} came as the {model} run finished; its whole result is in {path}"
+        elif result.status.startswith("interrupted"):
+            text = (f"{model} run interrupted by {self.signal_name} at t = {result.t_fail:.6g} s; "
+                    f"the {n} samples computed so far are in {path}")
+        else:
+            text = (f"{model} run stopped at t = {result.t_fail:.6g} s: {result.status} (and "
+                    f"{self.signal_name} came); the {n} samples computed so far are in {path}")
+        super().__init__(text)
+
+
+class _SignalsStop:
+    """While entered, SIGINT and SIGTERM only take note (the first one counts) for the run to stop
+    at its next progress report; the previous handlers are back on exit. A signal the process was
+    told to ignore (``nohup``, a shell's background job for SIGINT) stays ignored."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, active: bool):
+        self.active = active
+        self.received = None
+
+    def _note(self, signum, frame):
+        if self.received is None:
+            self.received = signum
+
+    def __enter__(self):
+        if self.active:
+            self._previous = {s: signal.getsignal(s) for s in self.SIGNALS
+                              if signal.getsignal(s) != signal.SIG_IGN}
+            for s in self._previous:
+                signal.signal(s, self._note)
+        return self
+
+    def __exit__(self, *exc):
+        if self.active:
+            for s, handler in self._previous.items():
+                if handler is not None:           # None: set outside Python, cannot be put back
+                    signal.signal(s, handler)
+        return False
+
+
+def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_progress=None,
+              signals: bool = False, **overrides):
     """Run one model on a scene and write its result file; returns (path, result).
 
-    ``on_progress(t, t_end)``, if given, is called as the run advances (besides the progress bar)."""
+    ``on_progress(t, t_end)``, if given, is called as the run advances (besides the progress bar).
+    The output path is checked before computing (results.ResultError). With ``signals`` (main thread
+    only), SIGINT and SIGTERM stop the run at its next progress report instead of killing it:
+    what was computed is written with status "interrupted at t = ... s (SIGINT)" (or SIGTERM), and
+    RunInterrupted is raised after writing, carrying the path, the result and the exit code. Signals
+    during the writing wait for it to end, so the file is whole."""
     if model not in MODELS:
         raise ValueError(f"unknown model {model!r}; available: {', '.join(MODELS)}")
+    out = check_writable(out or default_output(scene, model))
+    with _SignalsStop(signals) as caught:
+        path, result = _run_and_write(scene, model, out, progress, on_progress, caught, overrides)
+    if caught.received is not None:
+        raise RunInterrupted(path, result, model, caught.received)
+    return path, result
+
+
+def _run_and_write(scene, model, out, progress, on_progress, caught, overrides):
     bar = tqdm(total=scene.duration, desc=f"{scene.name} [{model}]", unit="sim s", disable=not progress,
                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
+    stop_asked = False
 
     def report(t, t_end):
+        nonlocal stop_asked
         bar.n = min(t, t_end)
         bar.refresh()
         if on_progress is not None:
             on_progress(t, t_end)
+        if caught.received is not None:
+            stop_asked = True
+            raise StopIteration         # the models' way to be told to stop and return what they have
 
     try:
         result = RUNNERS[model](scene, progress=report, snapshot_times=scene.picture_times, **overrides)
     finally:
         bar.close()
+    if stop_asked and result.t_fail is not None and result.status.startswith("stopped at t ="):
+        result.status = f"interrupted at t = {result.t_fail:.6g} s ({signal.Signals(caught.received).name})"
     if model == "modal":
         options = result.metadata["options"]
     else:
@@ -54,7 +127,7 @@ def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_prog
               else snapshots.from_fem(result, scene, scene.picture_times))
     stats = {k: (v if isinstance(v, (int, float, str, bool)) else json.dumps(v, default=str))
              for k, v in result.stats.items()}
-    path = write_result(out or default_output(scene, model), model=model, scene=scene, t=result.t,
+    path = write_result(out, model=model, scene=scene, t=result.t,
                         series=series, options=options, stats=stats,
                         metadata=result.metadata, status=result.status, t_fail=result.t_fail,
                         snapshots=shapes)
