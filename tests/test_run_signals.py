@@ -194,3 +194,44 @@ def test_the_handlers_are_there_only_during_the_run_and_an_ignored_sigint_stays_
     finally:
         for s, handler in before.items():
             signal.signal(s, handler)
+
+
+class Escaped(Exception):
+    """A signal reached the handler that was there before the run's own."""
+
+
+def test_a_second_signal_while_writing_waits_for_the_whole_file(tmp_path, monkeypatch):
+    import comparisons.runs as runs
+    scene = replace(load_scene(SCENE), duration=0.3)
+    out = tmp_path / "partial.modal.h5"
+    real_write = runs.write_result
+
+    def write_with_a_second_signal(*args, **kw):
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.05)                 # the handler in place runs here
+        return real_write(*args, **kw)
+
+    def signal_once_past(t, t_end):
+        if t > 0.1 and not sent:
+            sent.append(t)
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)
+
+    def escaped(signum, frame):
+        raise Escaped(signal.Signals(signum).name)
+
+    sent = []
+    monkeypatch.setattr(runs, "write_result", write_with_a_second_signal)
+    before = {s: signal.signal(s, escaped) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        with pytest.raises(runs.RunInterrupted) as caught:
+            run_scene(scene, "modal", out=out, progress=False, on_progress=signal_once_past, signals=True)
+        assert signal.getsignal(signal.SIGINT) is escaped and signal.getsignal(signal.SIGTERM) is escaped
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)
+    assert caught.value.signum == signal.SIGTERM and caught.value.exit_code == 143   # the first one counts
+    res = read_result(out)
+    assert res.status == f"interrupted at t = {res.t_fail:.6g} s (SIGTERM)"
+    assert res.t_fail == sent[0]               # noticed in the very report it came in
+    assert len(res.t) < 301 and list(tmp_path.iterdir()) == [out]
