@@ -29,7 +29,8 @@ ProbeData = namedtuple("ProbeData", [
 
 
 def beam_columns(n_probes):
-    return 2 + 4 * n_probes
+    """theta, omega, four per probe, then the tip's global x, y."""
+    return 4 + 4 * n_probes
 
 
 def probe_sections(model, b, x):
@@ -131,8 +132,8 @@ def update_probes(pr, q, sec_eps0, sec_kappa):
 
 @njit(cache=True)
 def record_outputs(pdata, q, v, qdd, t, ext_work):
-    """Appends one row: t, per beam (theta, omega, w_mid, M_mid, eps_p_bot, eps_p_top),
-    then E_kin, V_grav (absolute, -int mu g.r), E_elastic, E_plastic, W_ext; and the
+    """Appends one row: t, per beam (theta, omega, per probe w, M, eps_p_bot, eps_p_top, then the
+    tip's x, y), then E_kin, V_grav (absolute, -int mu g.r), E_elastic, E_plastic, W_ext; and the
     snapshot of this state if snapshots are kept."""
     data, idata, pr = pdata
     k = pr.count[0]
@@ -141,7 +142,7 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
     row = pr.rows[k]
     row[0] = t
     nb, P = pr.eps_p_bot.shape
-    ncol = 2 + 4 * P
+    ncol = 4 + 4 * P
     for b in range(nb):
         x0, y0 = q[pr.root[b, 0]], q[pr.root[b, 1]]
         dx = q[pr.tip[b, 0]] - x0
@@ -172,6 +173,8 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
             row[cj + 1] = M
             row[cj + 2] = pr.eps_p_bot[b, j]
             row[cj + 3] = pr.eps_p_top[b, j]
+        row[c + ncol - 2] = q[pr.tip[b, 0]]
+        row[c + ncol - 1] = q[pr.tip[b, 1]]
     pr.scratch[:] = 0.0
     inertia_force(idata, q, v, qdd, pr.scratch, np.zeros((1, 1)), data.dof_free, 0, False, True)
     c = 1 + ncol * nb
@@ -199,7 +202,8 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
 
 def column_names(n_beams, probes=(0.5,)):
     """MODEL.md section 4 names; an extra probe at fraction x adds w_at_x_i, M_at_x_i,
-    eps_p_bot_at_x_i and eps_p_top_at_x_i (the modal model's naming)."""
+    eps_p_bot_at_x_i and eps_p_top_at_x_i (the modal model's naming); x_tip_i, y_tip_i are the
+    global position of beam i's second end."""
     names = []
     for i in range(1, n_beams + 1):
         names += [f"theta_{i}", f"omega_{i}"]
@@ -209,4 +213,5 @@ def column_names(n_beams, probes=(0.5,)):
             else:
                 tag = f"at_{x:g}"
                 names += [f"w_{tag}_{i}", f"M_{tag}_{i}", f"eps_p_bot_{tag}_{i}", f"eps_p_top_{tag}_{i}"]
+        names += [f"x_tip_{i}", f"y_tip_{i}"]
     return names + ["E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"]

@@ -1,7 +1,7 @@
 """The compared quantities (MODEL.md section 4) and the energies, and committing history.
 
-Row layout per beam b: [theta, omega, then per probe k: w, M, eps_p_bot, eps_p_top];
-then the system's E_kin, E_grav, E_elastic, E_plastic, E_load.
+Row layout per beam b: [theta, omega, then per probe k: w, M, eps_p_bot, eps_p_top, then the
+tip's global x, y]; then the system's E_kin, E_grav, E_elastic, E_plastic, E_load.
 """
 import numpy as np
 from numba import njit
@@ -14,7 +14,7 @@ ENERGY_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
 
 
 def beam_columns(n_probes: int) -> int:
-    return 2 + 4 * n_probes
+    return 4 + 4 * n_probes
 
 
 @njit(cache=True)
@@ -83,6 +83,11 @@ def sample(t, y, ctx, row):
                 row[col + 2] = 0.0
                 row[col + 3] = 0.0
             col += 4
+        foreshortened_point(d.level, bd.length[b], bd.phi1_tip[b], bd.phi2_tip[b], bd.H_tip[b], p, v, rho, rho_p)
+        c, s = np.cos(th), np.sin(th)
+        row[col] = w.r0[b, 0] + c * rho[0] - s * rho[1]
+        row[col + 1] = w.r0[b, 1] + s * rho[0] + c * rho[1]
+        col += 2
         beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, Mi, Qi, False)
         nf = Mi.shape[0]
         T, tau = T_all[b], tau_all[b]

@@ -282,7 +282,12 @@ def test_progress_callback_and_metadata():
     for key in ("formulation", "mass", "integrator", "energy", "convergence_notes"):
         assert res.metadata[key]
     assert set(res.series) == {"theta_1", "omega_1", "w_mid_1", "M_mid_1", "eps_p_bot_1", "eps_p_top_1",
+                               "x_tip_1", "y_tip_1",
                                "E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total"}
+    # pinned at the origin: the tip lies on the chord, at the beam's length to within its stretch
+    s = res.series
+    assert np.allclose(np.arctan2(s["y_tip_1"], s["x_tip_1"]), s["theta_1"], atol=1e-12)
+    assert np.allclose(np.hypot(s["x_tip_1"], s["y_tip_1"]), STEEL["length"], rtol=1e-5)
 
 
 def test_inertia_force_is_lagrangian_of_the_kinetic_energy():
