@@ -42,7 +42,8 @@ def compared_columns(scene: Scene, modal: Result, fem: Result) -> list[str]:
     """Section-4 columns, at the midspan and every probe, that both results hold; plastic strain
     only where a beam can yield."""
     return [name for i, beam in enumerate(scene.beams, start=1)
-            for name in beam_columns(i, scene.probes, plastic=beam.material == "elastic-plastic")
+            for name in beam_columns(i, scene.probes, plastic=beam.material == "elastic-plastic",
+                                     static=scene.analysis.static)
             if name in modal.series and name in fem.series]
 
 
@@ -65,15 +66,16 @@ def vibration_floor_hz(scene: Scene) -> float:
 
 def compare_results(scene: Scene, modal: Result, fem: Result) -> Comparison:
     columns = compared_columns(scene, modal, fem)
+    static = scene.analysis.static
     rows = metrics.compare_series(fem.t, fem.series, modal.t, modal.series, columns,
-                                  min_frequency_hz=vibration_floor_hz(scene))
+                                  min_frequency_hz=vibration_floor_hz(scene), curves=static)
     grid = metrics.on_common_grid(fem.t, fem.t, modal.t, modal.t)[3]
     # without E_numerical: the FE's closes its balance by definition, so leaving it out shows the
-    # generalised-alpha dissipation; the modal model's is zero
-    energy = {name: metrics.energy_balance_residual(r.t, r.series, include_numerical=False)
-              for name, r in (("modal", modal), ("fem", fem))}
+    # generalised-alpha dissipation; the modal model's is zero. A static path has no energy balance.
+    energy = {} if static else {name: metrics.energy_balance_residual(r.t, r.series, include_numerical=False)
+                                for name, r in (("modal", modal), ("fem", fem))}
     fast = {}
-    if len(scene.beams) > 1:
+    if len(scene.beams) > 1 and not static:
         for name, r in (("modal", modal), ("fem", fem)):
             fast[name] = list(metrics.fastest_change_times(r.t, outer_angular_acceleration(r), count=FAST_CHANGES,
                                                            min_separation=0.1))

@@ -453,7 +453,7 @@ def _difference(model_value, ref_value):
 
 
 def compare_series(t_ref, ref: dict, t_model, model: dict, columns, *,
-                   min_frequency_hz: float | None = None) -> list[dict]:
+                   min_frequency_hz: float | None = None, curves: bool = False) -> list[dict]:
     """One row per column name: the metrics of the model's series against the reference's.
 
     Every row has all of ROW_KEYS; a metric that does not apply to the quantity is None,
@@ -473,6 +473,8 @@ def compare_series(t_ref, ref: dict, t_model, model: dict, columns, *,
     plastic strains (eps_p_*) also:
       peak_time_ref, peak_time_model = time of max |eps_p|, peak_time_shift = model - ref,
       growth_time_ref, growth_time_model = time of max |d eps_p / dt|, growth_time_shift.
+    curves: the series run over a load factor, not time (a static analysis): only the
+    amplitude metrics and means along the curve apply.
     Columns missing from either dict get a row whose "notes" say so and whose metrics are nan.
     "notes" is a list of strings explaining nan values that are not self-evident.
     """
@@ -481,7 +483,7 @@ def compare_series(t_ref, ref: dict, t_model, model: dict, columns, *,
         row = {key: None for key in ROW_KEYS}
         row["quantity"] = name
         row["notes"] = []
-        kind = _kind(name)
+        kind = "other" if curves else _kind(name)
         applicable = ["max_abs", "max_rel", "rms_abs", "rms_rel", "mean_ref", "mean_model", "mean_error"]
         if kind == "oscillating":
             applicable += ["decay_ref", "decay_model", "freq_ref_hz", "freq_model_hz", "freq_diff_hz"]

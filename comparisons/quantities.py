@@ -10,6 +10,8 @@ from __future__ import annotations
 SECTION4 = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
 PLASTIC = ("eps_p_bot", "eps_p_top")
 PROBED = ("w", "M", "eps_p_bot", "eps_p_top")          # recorded at every probe of [output] probes
+TIP = ("x_tip", "y_tip")                                # the global position of each beam's second end
+LOAD_FACTOR = "load_factor"                             # a static result's load factor at each step
 MIDSPAN = 0.5
 ENERGIES = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total")
 
@@ -38,13 +40,14 @@ def probe_column(quantity: str, x: float, beam: int) -> str:
     return f"{quantity}_{probe_tag(x)}_{beam}"
 
 
-def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True) -> list[str]:
-    """The compared columns of one beam (from 1): angle, angular velocity, and each probe's
-    deflection, moment and (for a beam that can yield) plastic strains."""
-    cols = [f"theta_{beam}", f"omega_{beam}"]
+def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True, static: bool = False) -> list[str]:
+    """The compared columns of one beam (from 1): angle, angular velocity (not in a static
+    analysis, where it is zero), each probe's deflection, moment and (for a beam that can yield)
+    plastic strains, and the tip's global position."""
+    cols = [f"theta_{beam}"] + ([] if static else [f"omega_{beam}"])
     for x in (MIDSPAN, *(p for p in probes if p != MIDSPAN)):
         cols += [probe_column(q, x, beam) for q in PROBED if plastic or q not in PLASTIC]
-    return cols
+    return cols + [f"{q}_{beam}" for q in TIP]
 
 
 def split_column(column: str) -> tuple[str, int]:

@@ -17,6 +17,7 @@ import numpy as np
 from . import compare, figures, html, metrics
 from .parallel import Task, cost, run_tasks
 from .provenance import read_pair
+from .quantities import split_acceptance_key
 from .scene import Scene, load_scene
 
 MODELS = ("fem", "modal")
@@ -174,7 +175,7 @@ def _acceptance_html(c: compare.Comparison) -> str:
     rows, classes = [], []
     lookup = {r["quantity"]: r for r in c.rows + compare.energy_rows(c.energy)}
     for key, limit in c.scene.acceptance.items():
-        q, _, m = key.partition(".")
+        q, m = split_acceptance_key(key)
         value = lookup.get(q, {}).get(m)
         bad = (q, m) in failed
         rows.append([key, value, limit, "exceeded" if bad else "met"])

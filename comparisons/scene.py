@@ -19,7 +19,7 @@ from fem_reference.options import validate_option as validate_fem_option
 from modal_model.options import SPECS as MODAL_SPECS
 from modal_model.options import ModalOptions, OptionError, validate_option
 
-from .quantities import acceptance_problem, beam_columns
+from .quantities import ENERGY_QUANTITY, acceptance_problem, beam_columns
 
 
 class SceneError(ValueError):
@@ -62,6 +62,21 @@ class LoadSpec:
 
 
 @dataclass(frozen=True)
+class Analysis:
+    """[analysis]: "dynamic" (the default) integrates in time; "static" solves equilibrium under the
+    scene's loads and gravity in ``load_steps`` increments, or, with ``control``, prescribes one
+    coordinate of a beam end instead: {beam (a name), end "tip" | "root", component "x" | "y" |
+    "theta", value}."""
+    type: str = "dynamic"
+    load_steps: int = 20
+    control: dict | None = None
+
+    @property
+    def static(self) -> bool:
+        return self.type == "static"
+
+
+@dataclass(frozen=True)
 class Scene:
     path: str
     text: str
@@ -77,6 +92,7 @@ class Scene:
     fem: dict
     acceptance: dict
     picture_times: tuple = ()
+    analysis: Analysis = Analysis()
 
     @property
     def name(self) -> str:
@@ -86,7 +102,12 @@ class Scene:
         return [b.name for b in self.beams].index(name)
 
 
-TOP_KEYS = {"scene", "beams", "joints", "loads", "output", "modal", "fem", "acceptance", "report"}
+TOP_KEYS = {"scene", "beams", "joints", "loads", "output", "modal", "fem", "acceptance", "report", "analysis"}
+ANALYSIS_KEYS = {"type", "load_steps", "control"}
+ANALYSES = ("dynamic", "static")
+CONTROL_KEYS = {"beam", "end", "component", "value"}
+CONTROL_COMPONENTS = ("x", "y", "theta")
+MAX_LOAD_STEPS = 10_000
 SCENE_KEYS = {"title": "", "duration": None, "output_interval": None, "gravity": [0.0, -9.81]}
 BEAM_KEYS = {"name": None, "length": None, "width": None, "height": None, "youngs_modulus": None, "density": None,
              "material": "elastic", "yield_stress": None, "hardening_modulus": 0.0, "initial_angle": 0.0,
@@ -142,6 +163,7 @@ RANGES = {
     "loads.force": Range(-1e12, 1e12, "N"),
     "loads.moment": Range(-1e12, 1e12, "N m"),
     "loads.ramp_time": Range(0.0, 1e4, "s"),
+    "analysis.control.value": Range(-1e4, 1e4, "m or rad"),
     "output.probes": Range(0.0, 1.0, "", why="a fraction of the beam length"),
     "report.pictures_at": Range(0.0, 1e4, "s", why="and within scene.duration"),
     "acceptance": Range(0.0, 1e300, "", why="an upper bound on the metric's magnitude"),
@@ -227,19 +249,21 @@ class _Reader:
         return numbers
 
 
-def _acceptance(r: _Reader, table, beams, probes) -> dict:
+def _acceptance(r: _Reader, table, beams, probes, static) -> dict:
     """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the modal model against
     the reference, e.g. ``"w_mid_1.max_rel" = 0.1`` or ``"w_at_0.25_1.max_rel" = 0.1`` for a
     probe; ``"energy.modal_rel_residual"`` bounds a model's own energy-balance residual."""
     r.table(table, "acceptance", set(table))
     quantities = [c for i, b in enumerate(beams, start=1)
-                  for c in beam_columns(i, probes, plastic=b.material == "elastic-plastic")]
+                  for c in beam_columns(i, probes, plastic=b.material == "elastic-plastic", static=static)]
     out = {}
     for key, limit in table.items():
         where = f"acceptance.{key}"
         problem = acceptance_problem(key, quantities)
         if problem:
             r.fail(where, problem)
+        if static and key.startswith(ENERGY_QUANTITY + "."):
+            r.fail(where, "a static analysis has no energy balance to bound; remove it")
         out[key] = r.number(limit, where, "acceptance")
     return out
 
@@ -322,6 +346,29 @@ def _fem_steps(r: _Reader, interval: float, fem_values: dict):
                f"(now {steps:.6g}), so that the FE samples fall on the output grid")
 
 
+def _analysis(r: _Reader, table) -> Analysis:
+    table = r.table(table, "analysis", ANALYSIS_KEYS)
+    kind = r.string(table.get("type", "dynamic"), "analysis.type", ANALYSES)
+    if kind == "dynamic":
+        for k in ("load_steps", "control"):
+            if k in table:
+                r.fail(f"analysis.{k}", 'only a static analysis (analysis.type = "static") has it')
+        return Analysis()
+    steps = table.get("load_steps", Analysis.load_steps)
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_LOAD_STEPS:
+        r.fail("analysis.load_steps", f"{steps!r} must be a whole number from 1 to {MAX_LOAD_STEPS}")
+    control = None
+    if "control" in table:
+        c = r.table(table["control"], "analysis.control", CONTROL_KEYS)
+        control = {"beam": r.string(r.required(c, "beam", "analysis.control"), "analysis.control.beam"),
+                   "end": r.string(c.get("end", "tip"), "analysis.control.end", ("tip", "root")),
+                   "component": r.string(r.required(c, "component", "analysis.control"),
+                                         "analysis.control.component", CONTROL_COMPONENTS),
+                   "value": r.number(r.required(c, "value", "analysis.control"), "analysis.control.value",
+                                     "analysis.control.value")}
+    return Analysis("static", steps, control)
+
+
 def load_scene(path) -> Scene:
     path = Path(path)
     try:
@@ -343,11 +390,20 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     except tomllib.TOMLDecodeError as e:
         raise SceneError(path, "(syntax)", f"not valid TOML: {e}") from None
     r.table(raw, "", TOP_KEYS)
+    analysis = _analysis(r, raw.get("analysis", {}))
     head = r.table(raw.get("scene", {}), "scene", set(SCENE_KEYS))
-    duration = r.number(r.required(head, "duration", "scene"), "scene.duration", "scene.duration")
-    interval = r.number(r.required(head, "output_interval", "scene"), "scene.output_interval",
-                        "scene.output_interval")
-    samples = _samples(r, duration, interval)
+    if analysis.static:
+        # the series run over the step fraction 0 .. 1, one sample per load step
+        for k in ("duration", "output_interval"):
+            if k in head:
+                r.fail(f"scene.{k}", "a static scene has no time; remove it (analysis.load_steps sets the steps)")
+        duration, interval = 1.0, 1.0 / analysis.load_steps
+        samples = analysis.load_steps
+    else:
+        duration = r.number(r.required(head, "duration", "scene"), "scene.duration", "scene.duration")
+        interval = r.number(r.required(head, "output_interval", "scene"), "scene.output_interval",
+                            "scene.output_interval")
+        samples = _samples(r, duration, interval)
     gravity = r.vector(head.get("gravity", SCENE_KEYS["gravity"]), "scene.gravity", "scene.gravity")
     title = r.name(head.get("title", path if isinstance(path, str) else Path(path).stem), "scene.title")
 
@@ -461,12 +517,20 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     probes = tuple(r.number_list(out.get("probes", [0.5]), "output.probes", "output.probes", MAX_PROBES,
                                  "positions along each beam as fractions of its length"))
 
+    if analysis.control is not None:
+        control = analysis.control
+        control["beam"] = beam_ref(control["beam"], "analysis.control.beam")
+        if control["end"] == "root" and next(j for j in joints if j.beam == control["beam"]).type != "hinge":
+            r.fail("analysis.control.end", f"the root of {control['beam']!r} is held by its joint; control its tip")
     modal = _modal(r, raw.get("modal", {}))
     fem = _fem(r, raw.get("fem", {}))
     _memory_check(r, samples, beams, probes, fem)
-    _fem_steps(r, interval, fem)
-    acceptance = _acceptance(r, raw.get("acceptance", {}), beams, probes)
+    if not analysis.static:
+        _fem_steps(r, interval, fem)
+    acceptance = _acceptance(r, raw.get("acceptance", {}), beams, probes, analysis.static)
     report = r.table(raw.get("report", {}), "report", {"pictures_at"})
+    if analysis.static and "pictures_at" in report:
+        r.fail("report.pictures_at", "a static scene is drawn at its final load step; remove pictures_at")
     pictures = r.number_list(report.get("pictures_at", [duration / 4, duration / 2, duration]), "report.pictures_at",
                              "report.pictures_at", MAX_PICTURES, "instants (s) at which to draw the beams")
     for i, x in enumerate(pictures):
@@ -474,6 +538,9 @@ def parse_scene(text: str, path="<scene>") -> Scene:
             r.fail(f"report.pictures_at[{i}]", f"{x} lies after the end of the run (scene.duration = {duration})")
     # on the output grid, so both models draw the same instant (the FE keeps a snapshot per sample)
     pictures = tuple(sorted({round(x / interval) * interval for x in pictures}))
-    return Scene(picture_times=pictures, path=str(path), text=text, title=title, duration=duration, output_interval=interval,
+    if analysis.static:
+        pictures = (1.0,)
+    return Scene(picture_times=pictures, analysis=analysis, path=str(path), text=text, title=title, duration=duration,
+                 output_interval=interval,
                  gravity=gravity, beams=tuple(beams), joints=tuple(joints), loads=tuple(loads), probes=probes,
                  modal=modal, fem=fem, acceptance=acceptance)

@@ -1,10 +1,13 @@
 """A scene becomes the finite-element reference's inputs: a System and FEOptions."""
 from __future__ import annotations
 
+import time
+
 import fem_reference as fe
 
 from .histories import rotation_history
 from .scene import Scene, SceneError, fem_options_from
+from .to_modal import control_of
 
 
 def fem_options(scene: Scene, **overrides) -> fe.FEOptions:
@@ -35,5 +38,22 @@ def fem_system(scene: Scene) -> fe.System:
 
 def run_fem(scene: Scene, progress=None, snapshot_times=(), **overrides) -> fe.FEResult:
     """The FE reference keeps a snapshot at every output sample; ``snapshot_times`` picks from them later."""
+    if scene.analysis.static:
+        return run_fem_static(scene, **overrides)
     return fe.simulate(fem_system(scene), scene.duration, scene.output_interval, fem_options(scene, **overrides),
                        progress=progress, probes=scene.probes)
+
+
+def run_fem_static(scene: Scene, **overrides) -> fe.FEResult:
+    """The static solver's curve as a result: ``t`` the step fractions, the series at each."""
+    options = fem_options(scene, **overrides)
+    wall0 = time.perf_counter()
+    res = fe.static_solve(fem_system(scene), options, load_steps=scene.analysis.load_steps,
+                          control=control_of(scene), probes=scene.probes)
+    wall = time.perf_counter() - wall0
+    done = res.steps[-1] if len(res.steps) else 0.0
+    return fe.FEResult(t=res.steps, series=res.series, status=res.status,
+                       t_fail=None if res.converged else float(done),
+                       stats={"wall_time": wall, "steps": len(res.steps) - 1},
+                       metadata={"analysis": "static", "abscissa": "load_factor" if scene.analysis.control is None
+                                 else "control_fraction", "probes": list(scene.probes)})

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import modal_model as mm
+from modal_model.statics import solve_static
 
 from .scene import Scene
 
@@ -28,7 +29,17 @@ def modal_options(scene: Scene, **overrides) -> mm.ModalOptions:
     return mm.ModalOptions(**{**scene.modal, **overrides})
 
 
+def control_of(scene: Scene) -> dict | None:
+    """The scene's displacement control with the beam as its index, or None (load control)."""
+    control = scene.analysis.control
+    return None if control is None else {**control, "beam": scene.beam_index(control["beam"])}
+
+
 def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm.ModalResult:
+    if scene.analysis.static:
+        return solve_static(modal_system(scene), modal_options(scene, **overrides),
+                            load_steps=scene.analysis.load_steps, control=control_of(scene), probes=scene.probes,
+                            progress=progress)
     return mm.simulate(modal_system(scene), scene.duration, scene.output_interval,
                        modal_options(scene, **overrides), probes=scene.probes, progress=progress,
                        snapshot_times=snapshot_times)

@@ -15,6 +15,7 @@ import numpy as np
 from .api import FEOptions, System
 from .assembly import Model
 from .banded import band_solve
+from .outputs import beam_columns, column_names, make_probe_data, normalise_probes, record_outputs, update_probes
 
 
 @dataclass
@@ -33,6 +34,8 @@ class StaticResult:
     fibre_y: np.ndarray
     history: dict = field(default_factory=dict)   # per step: load factor, controlled value
     model: object = None
+    steps: np.ndarray = None         # with probes: the step fractions 0, 1/load_steps, ..., reached
+    series: dict = None              # with probes: MODEL.md section 4 columns at those steps, and load_factor
 
 
 def _control_dof(model, control):
@@ -46,10 +49,13 @@ def _control_dof(model, control):
 
 def static_solve(system: System, options: FEOptions = None, load_steps: int = 20,
                  load_factor: float = 1.0, control: dict = None, time: float = 0.0,
-                 max_cuts: int = 10, record=None) -> StaticResult:
+                 max_cuts: int = 10, record=None, probes=None) -> StaticResult:
     """control: None for load control, or dict(beam=i, end='tip'|'root',
     component='x'|'y'|'theta', value=target) for displacement control.
-    record: optional callable(model, lam) after each converged step (for curves)."""
+    record: optional callable(model, lam) after each converged step (for curves).
+    probes: fractions of each beam's length; if given, the result's ``series`` holds the
+    MODEL.md section 4 columns (omega zero) and the load factor at every step fraction
+    k / load_steps (a cut step is subdivided, but lands on them)."""
     options = options or FEOptions()
     model = Model(system, options)
     ndof = model.ndof
@@ -72,9 +78,11 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
     s_done, ds = 0.0, 1.0 / load_steps
     cuts = 0
     model.evaluate(q, want_tangent=False)
+    outputs = _Outputs(model, probes, load_steps, q) if probes is not None else None
     while s_done < 1.0 - 1e-12:
-        ds = min(ds, 1.0 - s_done)
-        s_new = s_done + ds
+        landing = (np.floor(s_done * load_steps + 1e-9) + 1) / load_steps
+        ds = min(ds, landing - s_done)
+        s_new = landing if abs(s_done + ds - landing) <= 1e-12 else s_done + ds
         q_try, lam_try = q.copy(), lam
         if not control:
             lam_try = load_factor * s_new
@@ -120,6 +128,8 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
             hist["controlled"].append(q[cdof] if control else lam)
             if record is not None:
                 record(model, lam)
+            if outputs is not None:
+                outputs.step(q, lam, s_new, s_new == landing)
             ds = min(ds * 1.5, 1.0 / load_steps)
         else:
             cuts += 1
@@ -135,4 +145,38 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
         node_rotations=[q[nd[:, 2]] for nd in model.node_dofs],
         section_x=model.sec_x.copy(), section_moment=model.sec_M.copy(),
         section_curvature=model.sec_kappa.copy(), section_axial_strain=model.sec_eps0.copy(),
-        eps_p=model.eps_p.copy(), fibre_y=model.fib_y.copy(), history=hist, model=model)
+        eps_p=model.eps_p.copy(), fibre_y=model.fib_y.copy(), history=hist, model=model,
+        steps=outputs.fractions() if outputs else None, series=outputs.series() if outputs else None)
+
+
+class _Outputs:
+    """The compared quantities at every landed step fraction, by the dynamic run's own recorder."""
+
+    def __init__(self, model, probes, load_steps, q):
+        self.model = model
+        self.probe_x = normalise_probes(probes)
+        self.pr = make_probe_data(model, load_steps + 1, False, self.probe_x)
+        self.load_factors = []
+        self.step(q, 0.0, 0.0, True)
+
+    def step(self, q, lam, s, landed):
+        m = self.model
+        update_probes(self.pr, q, m.sec_eps0, m.sec_kappa)   # every converged step: the probes' plastic path
+        if landed:
+            z = np.zeros_like(q)
+            record_outputs((m.element_data(), m.idata, self.pr), q, z, z, s, 0.0)
+            self.load_factors.append(lam)
+
+    def fractions(self):
+        return self.pr.rows[:self.pr.count[0], 0].copy()
+
+    def series(self):
+        rows = self.pr.rows[:self.pr.count[0]]
+        nb = len(self.model.system.beams)
+        names = column_names(nb, self.probe_x)
+        n = beam_columns(len(self.probe_x)) * nb
+        out = {name: rows[:, 1 + j].copy() for j, name in enumerate(names[:n])}
+        out["E_elastic"] = rows[:, 1 + n + 2].copy()
+        out["E_plastic"] = rows[:, 1 + n + 3].copy()
+        out["load_factor"] = np.array(self.load_factors)
+        return out

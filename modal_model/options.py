@@ -67,10 +67,11 @@ SPECS: dict[str, OptionSpec] = {
         "with an embedded third-order error estimate (FSAL), stable up to h omega = 2.83 on the imaginary axis, "
         "which damps unresolved axial vibration; or implicit Radau IIA (stiff)",
         ("dopri5", "rk4", "radau")),
-    "rtol": OptionSpec(1e-7, "relative error tolerance of the integrator", kind=float, minimum=0.0,
-                       exclusive_minimum=True, maximum=1e-2),
+    "rtol": OptionSpec(1e-7, "relative error tolerance of the integrator (1 never rejects a step: with max_step, "
+                       "fixed steps for convergence studies)", kind=float, minimum=0.0, exclusive_minimum=True,
+                       maximum=1.0),
     "atol": OptionSpec(1e-9, "absolute error tolerance (m, rad, m/s, rad/s)", kind=float, minimum=0.0,
-                       exclusive_minimum=True, maximum=1e-2),
+                       exclusive_minimum=True, maximum=1.0),
     "velocity_atol": OptionSpec(
         "uniform", "absolute tolerance of the modal velocities: atol itself, or atol times the mode's "
         "natural frequency on a fixed frame, so that a velocity error counts as much as a displacement "

@@ -48,11 +48,16 @@ def test_a_perturbed_modal_run_is_caught(compared, capsys):
     soft.write_text(scene.read_text().replace("youngs_modulus = 2.1e11", "youngs_modulus = 1.05e11"))
     assert main(["run", str(soft), "--model", "modal", "--out", str(tmp / "soft.modal.h5"), "--quiet"]) == 0
     capsys.readouterr()
-    code = main(["compare", str(scene), "--modal-result", str(tmp / "soft.modal.h5"),
-                 "--fem-result", str(tmp / f"{scene.stem}.fem.h5")])
-    out = capsys.readouterr().out
+    # the soft run is of another scene: refused, unless forced, and then said so
+    args = ["compare", str(scene), "--modal-result", str(tmp / "soft.modal.h5"),
+            "--fem-result", str(tmp / f"{scene.stem}.fem.h5")]
+    assert main(args) == 2
+    assert "soft.modal.h5" in capsys.readouterr().err
+    code = main(args + ["--force"])
+    captured = capsys.readouterr()
     assert code == 1
-    assert "w_mid_1.max_rel" in out and "w_mid_2.max_rel" in out
+    assert "w_mid_1.max_rel" in captured.out and "w_mid_2.max_rel" in captured.out
+    assert "forced" in captured.out and "warning" in captured.err
 
 
 class _Tables(HTMLParser):
