@@ -5,16 +5,16 @@ A validation report must open offline from its folder alone: every figure embedd
 `check_page` loads the page as a reader's browser would and reports what it saw; tests
 assert on the result.
 
-Chromium is driven through the DevTools protocol over `--remote-debugging-pipe`
-(NUL-terminated JSON on file descriptors 3 and 4), so nothing beyond the standard
-library is needed and the page on disk is never touched: the probe runs in the loaded
-page through `Runtime.evaluate`.
+Chromium is driven by Playwright, given the installed browser (Debian's chromium, in
+headless mode) rather than a downloaded one. The page on disk is never touched: the
+probe runs in the loaded page.
 
-Network blocking, on by default, works at two levels so that a page which references
-the network fails at once instead of waiting for a connection that never comes:
+The network is blocked at two levels, so that a page which references it fails at once
+instead of waiting for a connection that never comes:
 
-- in the page's session, `Fetch` intercepts every http(s)/ws(s)/ftp request and fails it
-  (`BlockedByClient`), and the URL is recorded;
+- in the page's browser context, every http(s)/ftp request is aborted
+  (`blockedbyclient`) and every WebSocket closed before it connects; each URL is
+  recorded;
 - on the command line, every host name resolves to NOTFOUND and every proxied connection
   (IP literals included) goes to a closed loopback port, which also covers whatever the
   browser itself might try outside the page.
@@ -22,48 +22,37 @@ the network fails at once instead of waiting for a connection that never comes:
 
 from __future__ import annotations
 
-import fcntl
-import json
+import atexit
 import os
 import re
-import select
 import shutil
-import signal
-import subprocess
-import tempfile
 import time
 from dataclasses import dataclass, field
 from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urljoin, urlsplit
 
-# Quiet, reproducible start on a machine without network or display.
-CHROMIUM_FLAGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--no-default-browser-check",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--disable-extensions",
-    "--disable-default-apps",
-    "--mute-audio",
-    "--remote-debugging-pipe",
-]
+from playwright.sync_api import Error as PlaywrightError
+from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
+from playwright.sync_api import sync_playwright
+
+# Playwright adds --headless, --no-sandbox (chromium_sandbox=False: the tests may run
+# as root, where Chromium's sandbox refuses to start) and switches that stop background
+# traffic. There is no GPU on a build machine.
+CHROMIUM_ARGS = ["--disable-gpu", "--disable-quic"]
 
 # Every host name fails to resolve and every connection, IP literals too, is sent to a
 # proxy on a loopback port where nothing listens: the request fails at once.
-NETWORK_BLOCKING_FLAGS = [
+NETWORK_BLOCKING_ARGS = [
     "--host-resolver-rules=MAP * ~NOTFOUND",
     "--proxy-server=127.0.0.1:9",
     "--proxy-bypass-list=<-loopback>",
 ]
 
-# Requests that the page session fails before they leave the browser.
-BLOCKED_URL_PATTERNS = ["http://*", "https://*", "ws://*", "wss://*", "ftp://*"]
+# Requests aborted before they leave the browser. Matched in Playwright's driver, so
+# file: and data: loads go on without a round trip to Python per request.
+NETWORK_URL = re.compile(r"^(https?|ftp):", re.IGNORECASE)
+WEBSOCKET_URL = re.compile(r"^wss?:", re.IGNORECASE)
 
 # Schemes that never leave the page: embedded content and browser-internal pages.
 EMBEDDED_SCHEMES = {"data", "blob", "about", "javascript"}
@@ -78,9 +67,10 @@ REFERENCE_ONLY_LINK_RELS = {"canonical", "alternate", "author", "license", "help
 # Runs in the page after its load event. Lazy images are switched to eager and every
 # image gets until the deadline to finish, so "failed" means failed, not "not yet".
 # SVG <image> elements have no `complete`/`naturalWidth`, so their URL is decoded
-# through a detached Image instead.
+# through a detached Image instead. An inline SVG figure must take up space: one that
+# lays out to nothing (zero size, display:none, a broken viewBox) shows the reader nothing.
 PROBE_SCRIPT = r"""
-(async (budgetMs) => {
+async (budgetMs) => {
   const deadline = Date.now() + budgetMs;
   const untilDeadline = (promise) => Promise.race([
     promise,
@@ -103,6 +93,13 @@ PROBE_SCRIPT = r"""
     else if (img.naturalWidth === 0) failed.push(`<img> ${url}: broken (naturalWidth 0)`);
   }
 
+  const inlineSvgs = Array.from(document.querySelectorAll('svg')).filter((s) => !s.ownerSVGElement);
+  inlineSvgs.forEach((svg, i) => {
+    const box = svg.getBoundingClientRect();
+    const name = svg.id ? `#${svg.id}` : `${i + 1} of ${inlineSvgs.length}`;
+    if (!(box.width > 0 && box.height > 0)) failed.push(`inline <svg> ${name}: empty (${box.width} x ${box.height})`);
+  });
+
   const svgImages = Array.from(document.querySelectorAll('svg image'));
   const decodes = svgImages.map(async (el) => {
     const href = el.href ? el.href.baseVal : (el.getAttribute('href') || el.getAttribute('xlink:href') || '');
@@ -120,12 +117,12 @@ PROBE_SCRIPT = r"""
   return {
     imgCount: imgs.length,
     svgImageCount: svgImages.length,
-    inlineSvgCount: Array.from(document.querySelectorAll('svg')).filter((s) => !s.ownerSVGElement).length,
+    inlineSvgCount: inlineSvgs.length,
     failed: failed,
     resources: performance.getEntriesByType('resource').map((entry) => entry.name),
     title: document.title,
   };
-})
+}
 """
 
 
@@ -133,7 +130,7 @@ PROBE_SCRIPT = r"""
 class PageCheck:
     """What Chromium saw when it loaded one page.
 
-    `ok` is the verdict for a self-contained report page: every image loaded, nothing
+    `ok` is the verdict for a self-contained report page: every figure rendered, nothing
     requested from outside the report folder, every link to a page of the report leads
     to a file that exists, no JavaScript error. External links (`<a href="https://...">`)
     do not make a page fail, since nothing is loaded through them (a reference to the
@@ -145,7 +142,8 @@ class PageCheck:
       and a scan of the HTML source (src, href, srcset, CSS url() and @import). A
       protocol-relative `//host/x` counts as `https://host/x`.
     - `failed_images`: `<img>` elements not complete or with naturalWidth 0 once loaded,
-      and SVG `<image>` elements whose URL does not decode, each with its URL.
+      SVG `<image>` elements whose URL does not decode, each with its URL, and
+      outermost inline `<svg>` elements with an empty bounding box.
     - `js_errors`: uncaught exceptions and console.error() calls.
     """
 
@@ -173,13 +171,13 @@ class PageCheck:
 
     @property
     def ok(self) -> bool:
-        """No failed image, outside resource, broken link or JavaScript error."""
+        """No failed figure, outside resource, broken link or JavaScript error."""
         return not (self.failed_images or self.external_resources or self.broken_links
                     or self.js_errors)
 
     def problems(self) -> list[str]:
         """One line per problem, for an assertion message."""
-        return ([f"image failed: {x}" for x in self.failed_images]
+        return ([f"figure failed: {x}" for x in self.failed_images]
                 + [f"outside the report folder: {x}" for x in self.external_resources]
                 + [f"link to a missing page: {x}" for x in self.broken_links]
                 + [f"JavaScript error: {x}" for x in self.js_errors])
@@ -192,7 +190,7 @@ def chromium_path() -> str | None:
     """
     override = os.environ.get("BEAMVAL_CHROMIUM")
     if override:
-        return override if shutil.which(override) else None
+        return shutil.which(override)
     for name in ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable"):
         found = shutil.which(name)
         if found:
@@ -201,35 +199,31 @@ def chromium_path() -> str | None:
 
 
 def check_page(html_path, timeout: float = 30, *, report_root=None,
-               block_network: bool = True, browser: Chromium | None = None) -> PageCheck:
-    """Load `html_path` in headless Chromium and report images, outside references and errors.
+               browser: Chromium | None = None) -> PageCheck:
+    """Load `html_path` in headless Chromium and report figures, outside references and errors.
 
     `report_root` is the folder whose files count as part of the report (default: the
     page's own folder). The check must finish within `timeout` seconds, Chromium's
-    start-up included when it starts one; otherwise Chromium is killed and TimeoutError
-    is raised. `block_network=False` lets requests out (they are still reported).
+    start-up included when it starts one; otherwise the page is closed and TimeoutError
+    is raised.
 
-    `browser`, a running `Chromium`, is used instead of starting one: the page gets a
-    fresh tab of its own, which saves the start-up (about a second) per page.
+    `browser`, a running `Chromium`, is used instead of starting one, which saves its
+    start-up (about a second) per page.
     """
     started = time.monotonic()
     page = Path(html_path).resolve()
     if not page.is_file():
         raise FileNotFoundError(page)
     if browser is None:
-        with Chromium(block_network=block_network, startup_timeout=timeout) as own_browser:
+        with Chromium(startup_timeout=timeout) as own_browser:
             return _check_in(own_browser, page, report_root, started, timeout)
-    if browser.block_network != block_network:
-        raise ValueError(f"the browser was started with block_network={browser.block_network}")
     return _check_in(browser, page, report_root, started, timeout)
 
 
-def check_pages(html_paths, timeout: float = 30, *, report_root=None,
-                block_network: bool = True) -> list[PageCheck]:
+def check_pages(html_paths, timeout: float = 30, *, report_root=None) -> list[PageCheck]:
     """`check_page` for several pages in one Chromium, `timeout` seconds each."""
-    with Chromium(block_network=block_network, startup_timeout=timeout) as browser:
-        return [check_page(path, timeout, report_root=report_root,
-                           block_network=block_network, browser=browser)
+    with Chromium(startup_timeout=timeout) as browser:
+        return [check_page(path, timeout, report_root=report_root, browser=browser)
                 for path in html_paths]
 
 
@@ -256,6 +250,129 @@ def _check_in(browser: Chromium, page: Path, report_root, started: float,
         js_errors=seen["errors"],
         seconds=time.monotonic() - started,
     )
+
+
+_driver = None
+
+
+def _playwright():
+    """Playwright's driver (a Node process), started once per Python process.
+
+    Playwright's synchronous API allows one running instance per thread: a check that
+    starts its own browser while a test module holds one must share the driver.
+    """
+    global _driver
+    if _driver is None:
+        _driver = sync_playwright().start()
+        atexit.register(_driver.stop)
+    return _driver
+
+
+class Chromium:
+    """One headless Chromium, started through Playwright, with one tab that checks pages
+    one after another.
+
+    Use it as a context manager: on leaving, whatever happened, the browser is closed.
+    Raises RuntimeError when no Chromium is installed or it does not start within
+    `startup_timeout` seconds.
+    """
+
+    def __init__(self, startup_timeout: float = 30, executable: str | None = None):
+        executable = executable or chromium_path()
+        if executable is None:
+            raise RuntimeError("no Chromium found (install Debian's chromium)")
+        try:
+            self.browser = _playwright().chromium.launch(
+                executable_path=executable, headless=True, chromium_sandbox=False,
+                args=CHROMIUM_ARGS + NETWORK_BLOCKING_ARGS, timeout=startup_timeout * 1000)
+        except PlaywrightError as error:
+            raise RuntimeError(f"Chromium ({executable}) did not start: {error.message}") from None
+        self._requested: list[str] = []
+        self._errors: list[str] = []
+        self._tab = None
+        # Opening a tab starts a renderer, a few tenths of a second; one tab navigated
+        # from page to page pays that once.
+        try:
+            self._open_tab()
+        except BaseException:
+            self.browser.close()
+            raise
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    def close(self):
+        """Close the browser and everything it started; safe to call more than once."""
+        self.browser.close()
+
+    def _open_tab(self):
+        # A CSP in the page could forbid the evaluation the probe relies on; bypassing
+        # it also lets every reference the page makes show up as a request. While
+        # requests are intercepted Playwright turns the cache off, so each check loads
+        # the report's files as they are on disk now.
+        context = self.browser.new_context(bypass_csp=True)
+        context.on("request", lambda request: self._requested.append(request.url))
+        context.route(NETWORK_URL, lambda route: route.abort("blockedbyclient"))
+
+        def block_websocket(websocket):
+            self._requested.append(websocket.url)
+            websocket.close()
+
+        context.route_web_socket(WEBSOCKET_URL, block_websocket)
+        tab = context.new_page()
+        tab.on("pageerror", lambda error: self._errors.append(f"{error.name}: {error.message}"))
+
+        def console_error(message):
+            # Chromium logs every failed load as a console error of its own, without
+            # arguments; the probe reports those images. Only the page's calls count.
+            if message.type in ("error", "assert") and message.args:
+                self._errors.append(f"console.{message.type}: {message.text}")
+
+        tab.on("console", console_error)
+        # alert()/confirm() would stop the page; Playwright dismisses dialogs that no
+        # handler is registered for.
+        self._tab = tab
+
+    def load(self, url: str, deadline: float) -> dict:
+        """Open `url`, wait for its load event, run the probe and leave the page; all by
+        `deadline` (time.monotonic()) or TimeoutError.
+
+        Returns the probe's result, every URL the page requested, and its errors.
+        """
+        if self._tab is None:
+            self._open_tab()
+        self._requested.clear()
+        self._errors.clear()
+        try:
+            self._tab.goto(url, wait_until="load", timeout=_milliseconds_until(deadline))
+            # Leave a second for the reply after the probe's own deadline. Waiting for a
+            # function, unlike evaluate(), is bounded by a timeout even if the page hangs.
+            budget_ms = max(0, _milliseconds_until(deadline) - 1000)
+            probe = self._tab.wait_for_function(PROBE_SCRIPT, arg=budget_ms,
+                                                timeout=_milliseconds_until(deadline)).json_value()
+            # Leaving the page stops its scripts, and its last events arrive before the
+            # navigation is done, so none of them is counted for the next page.
+            self._tab.goto("about:blank", timeout=_milliseconds_until(deadline))
+        except PlaywrightTimeoutError:
+            self._discard_tab()
+            raise TimeoutError(f"Chromium did not finish {url} in time") from None
+        except PlaywrightError as error:
+            self._discard_tab()
+            raise RuntimeError(f"Chromium could not check {url}: {error.message}") from None
+        return {"probe": probe, "requested": list(self._requested), "errors": list(self._errors)}
+
+    def _discard_tab(self):
+        """Close a tab that may be stuck in a script (its renderer goes with it)."""
+        tab, self._tab = self._tab, None
+        tab.context.close()
+
+
+def _milliseconds_until(deadline: float) -> int:
+    """Time left until `deadline` for a Playwright timeout; at least 1 ms, since 0 means none."""
+    return max(1, int((deadline - time.monotonic()) * 1000))
 
 
 def is_inside_report(url: str, root: Path) -> bool:
@@ -386,208 +503,3 @@ def srcset_urls(srcset: str) -> list[str]:
         if comma < 0:
             return urls
         position = comma + 1
-
-
-class Chromium:
-    """One headless Chromium driven over a DevTools pipe.
-
-    Use it as a context manager: on leaving, whatever happened, Chromium is killed with
-    its whole process group and its temporary profile removed. Raises RuntimeError when
-    no Chromium is installed or it does not come up. Any wait for Chromium past the
-    current deadline (`startup_timeout` seconds for the start, then the one given to
-    `load`) kills it and raises TimeoutError; the object is closed from then on.
-    """
-
-    def __init__(self, block_network: bool = True, startup_timeout: float = 30,
-                 executable: str | None = None):
-        executable = executable or chromium_path()
-        if executable is None:
-            raise RuntimeError("no Chromium found (install Debian's chromium)")
-        self.block_network = block_network
-        self.deadline = time.monotonic() + startup_timeout
-        self.profile = tempfile.mkdtemp(prefix="beamval-chromium-")
-        self.log = tempfile.TemporaryFile()
-        self._buffer = b""
-        self._next_id = 0
-        self._events: list[dict] = []
-        flags = CHROMIUM_FLAGS + (NETWORK_BLOCKING_FLAGS if block_network else [])
-        to_browser_read, self._to_browser = os.pipe()
-        self._from_browser, from_browser_write = os.pipe()
-
-        def put_pipe_on_fds_3_and_4():
-            # Chromium reads commands from fd 3 and writes replies to fd 4. Lift both
-            # ends above 4 first so that neither dup2 overwrites the other.
-            commands = fcntl.fcntl(to_browser_read, fcntl.F_DUPFD, 10)
-            replies = fcntl.fcntl(from_browser_write, fcntl.F_DUPFD, 10)
-            os.dup2(commands, 3)
-            os.dup2(replies, 4)
-
-        try:
-            # A session of its own, so that the renderer and helper processes can be
-            # killed together with the browser. close_fds=False keeps fds 3 and 4 open
-            # across exec; Python's own descriptors are not inheritable anyway.
-            self.process = subprocess.Popen(
-                [executable, *flags, f"--user-data-dir={self.profile}", "about:blank"],
-                stdin=subprocess.DEVNULL, stdout=self.log, stderr=self.log,
-                preexec_fn=put_pipe_on_fds_3_and_4, close_fds=False, start_new_session=True)
-        except BaseException:
-            os.close(self._to_browser)
-            os.close(self._from_browser)
-            self.log.close()
-            shutil.rmtree(self.profile, ignore_errors=True)
-            raise
-        finally:
-            os.close(to_browser_read)
-            os.close(from_browser_write)
-        self.closed = False
-        try:
-            self.command("Browser.getVersion")
-        except BaseException:
-            self.close()
-            raise
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc_info):
-        self.close()
-
-    def close(self):
-        """Kill Chromium and everything it started; safe to call more than once."""
-        if self.closed:
-            return
-        self.closed = True
-        try:
-            os.killpg(self.process.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        self.process.wait()
-        for fd in (self._to_browser, self._from_browser):
-            try:
-                os.close(fd)
-            except OSError:
-                pass
-        self.log.close()
-        shutil.rmtree(self.profile, ignore_errors=True)
-
-    def load(self, url: str, deadline: float) -> dict:
-        """Navigate a fresh tab to `url`, wait for its load event, run the probe, close
-        the tab; all by `deadline` (time.monotonic()) or TimeoutError.
-
-        Returns the probe's result, every URL the page requested, and its errors.
-        """
-        if self.closed:
-            raise RuntimeError("this Chromium has been closed")
-        self.deadline = deadline
-        # The tab Chromium opens at start-up has its renderer running already, which
-        # saves a few tenths of a second; later pages get a tab of their own.
-        blank_tabs = [t["targetId"] for t in self.command("Target.getTargets")["targetInfos"]
-                      if t["type"] == "page" and t["url"] == "about:blank" and not t["attached"]]
-        target = blank_tabs[0] if blank_tabs else \
-            self.command("Target.createTarget", {"url": "about:blank"})["targetId"]
-        session = self.command("Target.attachToTarget",
-                               {"targetId": target, "flatten": True})["sessionId"]
-        for domain in ("Page", "Runtime", "Network"):
-            self.command(f"{domain}.enable", session=session)
-        if self.block_network:
-            self.command("Fetch.enable", {"patterns": [{"urlPattern": p} for p in BLOCKED_URL_PATTERNS]},
-                         session=session)
-        self._events.clear()
-        navigation = self.command("Page.navigate", {"url": url}, session=session)
-        if navigation.get("errorText"):
-            raise RuntimeError(f"Chromium could not open {url}: {navigation['errorText']}")
-        self.wait_for_event("Page.loadEventFired", session)
-        # Leave a second for Chromium's reply after the probe's own deadline.
-        budget_ms = max(0, int((self.deadline - time.monotonic() - 1.0) * 1000))
-        reply = self.command("Runtime.evaluate", {
-            "expression": f"({PROBE_SCRIPT})({budget_ms})",
-            "awaitPromise": True, "returnByValue": True}, session=session)
-        if "exceptionDetails" in reply:
-            raise RuntimeError(f"page probe failed: {describe_exception(reply['exceptionDetails'])}")
-        self.command("Target.closeTarget", {"targetId": target})
-        requested, errors = [], []
-        for event in self._events:
-            if event.get("sessionId") != session:
-                continue
-            method, params = event["method"], event.get("params", {})
-            if method == "Network.requestWillBeSent":
-                requested.append(params["request"]["url"])
-            elif method == "Network.webSocketCreated":
-                requested.append(params["url"])
-            elif method == "Runtime.exceptionThrown":
-                errors.append(describe_exception(params["exceptionDetails"]))
-            elif method == "Runtime.consoleAPICalled" and params.get("type") in ("error", "assert"):
-                errors.append("console.error: " + " ".join(
-                    str(arg.get("value", arg.get("description", ""))) for arg in params.get("args", [])))
-        return {"probe": reply["result"]["value"], "requested": requested, "errors": errors}
-
-    def command(self, method: str, params: dict | None = None, session: str | None = None) -> dict:
-        """Send one DevTools command and return its result; events meanwhile are kept."""
-        self._next_id += 1
-        message = {"id": self._next_id, "method": method, "params": params or {}}
-        if session:
-            message["sessionId"] = session
-        os.write(self._to_browser, json.dumps(message).encode() + b"\0")
-        while True:
-            reply = self._receive()
-            if reply.get("id") == message["id"]:
-                if "error" in reply:
-                    raise RuntimeError(f"{method}: {reply['error'].get('message')}")
-                return reply.get("result", {})
-
-    def wait_for_event(self, method: str, session: str) -> dict:
-        """The first event `method` of `session` since the last navigation, waiting for it."""
-        while True:
-            for event in self._events:
-                if event["method"] == method and event.get("sessionId") == session:
-                    return event
-            self._receive()
-
-    def _receive(self) -> dict:
-        """The next message from Chromium. Events are handled or kept on the way."""
-        while b"\0" not in self._buffer:
-            remaining = self.deadline - time.monotonic()
-            if remaining <= 0:
-                # The tab may be stuck in a script and the pipe mid-message: this browser
-                # is of no use any more, and a check must leave no Chromium running.
-                self.close()
-                raise TimeoutError("Chromium did not finish in time; it was killed")
-            ready, _, _ = select.select([self._from_browser], [], [], remaining)
-            if not ready:
-                continue
-            chunk = os.read(self._from_browser, 1 << 16)
-            if not chunk:
-                raise RuntimeError("Chromium exited during the page check:\n" + self._log_tail())
-            self._buffer += chunk
-        raw, _, self._buffer = self._buffer.partition(b"\0")
-        message = json.loads(raw)
-        if "method" in message:
-            self._handle_event(message)
-        return message
-
-    def _handle_event(self, event: dict):
-        self._events.append(event)
-        session = event.get("sessionId")
-        # Answer without waiting for the reply: the reply is just an empty result.
-        if event["method"] == "Fetch.requestPaused":
-            self._send_without_reply("Fetch.failRequest", {
-                "requestId": event["params"]["requestId"], "errorReason": "BlockedByClient"}, session)
-        elif event["method"] == "Page.javascriptDialogOpening":
-            # alert()/confirm() would stop the page until someone clicks.
-            self._send_without_reply("Page.handleJavaScriptDialog", {"accept": True}, session)
-
-    def _send_without_reply(self, method, params, session):
-        self._next_id += 1
-        message = {"id": self._next_id, "method": method, "params": params, "sessionId": session}
-        os.write(self._to_browser, json.dumps(message).encode() + b"\0")
-
-    def _log_tail(self, size: int = 4000) -> str:
-        self.log.seek(0)
-        return self.log.read().decode(errors="replace")[-size:]
-
-
-def describe_exception(details: dict) -> str:
-    """A one-line description of a DevTools ExceptionDetails."""
-    exception = details.get("exception") or {}
-    text = exception.get("description") or details.get("text", "exception")
-    return f"{text.splitlines()[0]} (line {details.get('lineNumber', 0) + 1})"

@@ -1,4 +1,5 @@
-"""The headless-Chromium page check (tests/browser.py) on hand-made pages."""
+"""The headless-Chromium page check (tests/browser.py) on hand-made pages: each kind of
+fault a report page can have is made once, and the check must catch it."""
 
 import base64
 import struct
@@ -18,8 +19,8 @@ needs_chromium = pytest.mark.skipif(
 
 @pytest.fixture(scope="module")
 def browser():
-    """One Chromium for the module: a check in a running browser takes a few tenths of a
-    second, a fresh start about a second more."""
+    """One Chromium for the module: a check in a running browser takes one or two tenths
+    of a second, a fresh start about a second more."""
     with Chromium() as running:
         yield running
 
@@ -74,23 +75,32 @@ def test_missing_image_file_is_a_failed_image(tmp_path, browser):
 @needs_chromium
 def test_image_file_beside_the_page_loads(tmp_path, browser):
     (tmp_path / "figure.png").write_bytes(png_bytes())
-    check = check_page(write_page(tmp_path, '<img src="figure.png">'), browser=browser)
+    page = write_page(tmp_path, '<img src="figure.png">')
+    check = check_page(page, browser=browser)
     assert check.ok, check.problems()
     assert check.images == 1
+    # The browser's tab is reused from page to page: nothing of the first load may hide
+    # that the file is gone now.
+    (tmp_path / "figure.png").unlink()
+    assert check_page(page, browser=browser).failed_images
 
 
 @needs_chromium
 def test_network_references_are_caught_quickly(tmp_path, browser):
+    # example.com and 192.0.2.7 (a documentation address) are never reached: a check that
+    # let them out would wait for a connection timeout instead of failing at once.
     page = write_page(tmp_path, '<script src="https://example.com/x.js"></script>'
                                 '<img src="http://example.com/a.png">'
-                                '<img src="http://192.0.2.7/b.png">')
+                                '<img src="http://192.0.2.7/b.png">'
+                                '<script>new WebSocket("wss://example.com/live");'
+                                'fetch("http://192.0.2.7/data.json").catch(() => {});</script>')
     started = time.monotonic()
     check = check_page(page, browser=browser)
-    # Blocked, not left to time out on a connection.
-    assert time.monotonic() - started < 15
+    assert time.monotonic() - started < 5
     assert not check.ok
-    assert {"https://example.com/x.js", "http://example.com/a.png",
-            "http://192.0.2.7/b.png"} <= set(check.external_resources)
+    # The WebSocket and the fetch are not in the HTML source: only the browser sees them.
+    assert {"https://example.com/x.js", "http://example.com/a.png", "http://192.0.2.7/b.png",
+            "wss://example.com/live", "http://192.0.2.7/data.json"} <= set(check.external_resources)
     assert len(check.failed_images) == 2
 
 
@@ -135,6 +145,18 @@ def test_svg_image_elements_count_and_a_broken_one_is_caught(tmp_path, browser):
 
 
 @needs_chromium
+def test_inline_svg_that_lays_out_to_nothing_is_caught(tmp_path, browser):
+    # A figure with no size, or hidden, shows the reader nothing although it is in the page.
+    body = (INLINE_SVG_FIGURE + '<svg id="empty" width="0" height="0"></svg>'
+            + INLINE_SVG_FIGURE.replace("<svg ", '<svg style="display:none" ', 1))
+    check = check_page(write_page(tmp_path, body), browser=browser)
+    assert check.inline_svgs == 3
+    assert len(check.failed_images) == 2, check.failed_images
+    assert "#empty" in check.failed_images[0] and "3 of 3" in check.failed_images[1]
+    assert not check.ok
+
+
+@needs_chromium
 def test_links_external_sibling_and_missing(tmp_path, browser):
     write_page(tmp_path, "scene page", name="scene_a.html")
     page = write_page(tmp_path, '<a href="scene_a.html">scene a</a>'
@@ -162,10 +184,10 @@ def test_javascript_errors_are_reported(tmp_path, browser):
 
 
 @needs_chromium
-def test_page_on_disk_is_not_modified(tmp_path):
+def test_page_on_disk_is_not_modified(tmp_path, browser):
     page = write_page(tmp_path, f'<img src="{PNG_URI}">' + INLINE_SVG_FIGURE)
     before = (page.read_bytes(), page.stat().st_mtime_ns, sorted(tmp_path.iterdir()))
-    check_page(page)
+    check_page(page, browser=browser)
     assert (page.read_bytes(), page.stat().st_mtime_ns, sorted(tmp_path.iterdir())) == before
 
 
@@ -179,14 +201,17 @@ def test_several_pages_in_one_browser(tmp_path):
 
 
 @needs_chromium
-def test_timeout_raises_and_kills_chromium(tmp_path):
-    page = write_page(tmp_path, "<script>while (true) {}</script>")
-    with Chromium() as stuck:
+def test_a_hanging_page_times_out_and_the_browser_stays_usable(tmp_path, browser):
+    stuck = write_page(tmp_path, "<script>while (true) {}</script>", name="stuck.html")
+    late = write_page(tmp_path, "<script>addEventListener('load', () => setTimeout(() => "
+                                "{ while (true) {} }))</script>", name="late.html")
+    for page in (stuck, late):
         started = time.monotonic()
         with pytest.raises(TimeoutError):
-            check_page(page, timeout=2, browser=stuck)
-        assert time.monotonic() - started < 5
-        assert stuck.closed and stuck.process.poll() is not None
+            check_page(page, timeout=0.5, browser=browser)
+        assert time.monotonic() - started < 3
+    good = write_page(tmp_path, f'<img src="{PNG_URI}">', name="good.html")
+    assert check_page(good, browser=browser).ok
 
 
 def test_static_scan_sorts_resources_from_links(tmp_path):
