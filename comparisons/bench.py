@@ -51,7 +51,7 @@ def bench_modal(scene_names=PAPER_SCENES, duration=None, repeat=3, integrators=M
     rows = []
     for name in scene_names:
         scene = load_scene(scenes_dir() / f"{name}.toml")
-        if duration:
+        if duration is not None:
             scene = replace(scene, duration=duration)
         reference = run_modal(scene)
         for label, options in (("paper options", {}), ("cheapest options", CHEAPEST_MODAL)):

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -10,6 +11,9 @@ from modal_model.options import OptionError
 from . import bench, results
 from .runs import MODELS, RunInterrupted, default_output, run_scene
 from .scene import SceneError, load_scene
+
+
+MAX_SECONDS = 1e4           # as a scene's duration
 
 
 def _run(args) -> int:
@@ -112,6 +116,28 @@ def _report(args) -> int:
     return 0
 
 
+def positive_seconds(text: str) -> float:
+    """A duration in s: finite and > 0 (argparse turns the refusal into exit 2 naming the option)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and 0.0 < value <= MAX_SECONDS):
+        raise argparse.ArgumentTypeError(f"{text} must be > 0 and <= {MAX_SECONDS:g} s")
+    return value
+
+
+def at_least_one(text: str) -> int:
+    """A count: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text} must be >= 1")
+    return value
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="beamval", description="Cross-validation of elasto-plastic beam models.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -130,8 +156,8 @@ def parser() -> argparse.ArgumentParser:
     b = sub.add_parser("bench", help="wall seconds per simulated second on the paper's scenes")
     b.add_argument("--model", choices=MODELS, default="modal")
     b.add_argument("--json", help="where to write the figures (default results/bench_<model>.json)")
-    b.add_argument("--duration", type=float, help="simulate this long instead of the scenes' duration")
-    b.add_argument("--repeat", type=int, default=3, help="best of this many runs (the machine may be shared)")
+    b.add_argument("--duration", type=positive_seconds, help="simulate this long instead of the scenes' duration")
+    b.add_argument("--repeat", type=at_least_one, default=3, help="best of this many runs (the machine may be shared)")
     b.set_defaults(func=_bench)
     c = sub.add_parser("compare", help="run both models on a scene (or read their results) and compare them; "
                                        "exits 1 when an acceptance threshold of the scene is exceeded")
@@ -139,7 +165,7 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--modal-result", help="use this modal result file instead of running the modal model")
     c.add_argument("--fem-result", help="use this FE result file instead of running the FE reference")
     c.add_argument("--out", default="results", help="folder for the result files of the runs (default results)")
-    c.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    c.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.add_argument("--force", action="store_true", help="compare results that do not match the scene (another "
                                                          "or edited scene, swapped models, a shorter run), with warnings")
@@ -148,7 +174,7 @@ def parser() -> argparse.ArgumentParser:
                                        "HTML validation report")
     rp.add_argument("scenes", nargs="*", help="scene TOML files (default: scenes/paper_*.toml)")
     rp.add_argument("--out", default="reports", help="report folder (default reports)")
-    rp.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    rp.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     rp.add_argument("--quiet", action="store_true", help="no progress bar")
     rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
                                                           "with warnings")

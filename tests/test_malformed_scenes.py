@@ -275,3 +275,20 @@ def test_the_command_exits_2_in_its_own_process(tmp_path, model):
     assert proc.stderr.strip().splitlines() == [f"beamval: {path}: fem.rho_inf: 2.0 is out of range; "
                                                 f"allowed: number >= 0, <= 1"]
     assert not out.exists()
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["bench", "--duration", "0"], "argument --duration: 0 must be > 0"),
+    (["bench", "--duration", "-1"], "argument --duration: -1 must be > 0"),
+    (["bench", "--duration", "nan"], "argument --duration: nan must be > 0"),
+    (["bench", "--duration", "soon"], "argument --duration: 'soon' is not a number"),
+    (["bench", "--repeat", "0"], "argument --repeat: 0 must be >= 1"),
+    (["compare", "scene.toml", "--jobs", "0"], "argument --jobs: 0 must be >= 1"),
+    (["report", "--jobs", "-2"], "argument --jobs: -2 must be >= 1"),
+    (["run", "scene.toml", "--model", "beam"], "argument --model: invalid choice"),
+])
+def test_command_line_arguments_are_checked(capsys, no_computation, argv, words):
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    assert exit_.value.code == 2
+    assert words in capsys.readouterr().err
