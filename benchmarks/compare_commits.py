@@ -72,7 +72,8 @@ def run(tree: Path, scene: str, model: str, repeat: int) -> tuple[dict, dict]:
     out.parent.mkdir(parents=True, exist_ok=True)
     env = {"PYTHONPATH": str(tree), "PATH": "/usr/bin:/bin", "OPENBLAS_NUM_THREADS": "1",
            "NUMBA_NUM_THREADS": "1", "HOME": str(Path.home())}
-    proc = subprocess.run([sys.executable, "-c", RUNNER, str(tree / "scenes" / f"{scene}.toml"), model, str(out),
+    scenes = tree / "comparisons" / "scenes" if (tree / "comparisons" / "scenes").is_dir() else tree / "scenes"
+    proc = subprocess.run([sys.executable, "-c", RUNNER, str(scenes / f"{scene}.toml"), model, str(out),
                            str(repeat)], cwd=tree, env=env, capture_output=True, text=True)
     if proc.returncode != 0:
         raise SystemExit(f"{tree.name}: {scene} [{model}] failed:\n{proc.stderr[-3000:]}")

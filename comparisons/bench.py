@@ -13,10 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .scene import load_scene
+from .scene import PAPER_SCENES, load_scene
 from .to_modal import run_modal
 
-PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
 # quasi-static axial modes, so nothing stiff is integrated, and tolerances on the slow motion that keep
 # the single pendulums and the elastic double within 5e-3 of peak of their scene's run (the
 # elasto-plastic double, far more sensitive, departs by 9e-2: README, Modal model speed)
@@ -26,8 +25,6 @@ MODAL_INTEGRATORS = ("dopri5", "rk4")
 COMPARED_PREFIXES = ("theta_", "omega_", "w_", "M_", "eps_p_")
 
 
-def scenes_dir() -> Path:
-    return Path(__file__).resolve().parent.parent / "scenes"
 
 
 def largest_relative_error(result, reference) -> tuple[float, str]:
@@ -50,7 +47,7 @@ def bench_modal(scene_names=PAPER_SCENES, duration=None, repeat=3, integrators=M
     """Each scene with its own options and with the cheapest ones, under each explicit integrator."""
     rows = []
     for name in scene_names:
-        scene = load_scene(scenes_dir() / f"{name}.toml")
+        scene = load_scene(name)
         if duration is not None:
             scene = replace(scene, duration=duration)
         reference = run_modal(scene)

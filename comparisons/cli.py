@@ -108,9 +108,9 @@ def _compare(args) -> int:
 
 def _report(args) -> int:
     from . import report
-    from .bench import PAPER_SCENES, scenes_dir
+    from .scene import PAPER_SCENES
 
-    paths = args.scenes or [str(scenes_dir() / f"{name}.toml") for name in PAPER_SCENES]
+    paths = args.scenes or list(PAPER_SCENES)
     index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
     print(f"written {index}")
     return 0
@@ -138,11 +138,23 @@ def at_least_one(text: str) -> int:
     return value
 
 
+def _scenes(args) -> int:
+    from .scene import bundled_scenes
+    scenes = {name: load_scene(path) for name, path in bundled_scenes().items()}
+    width = max(map(len, scenes))
+    for name, scene in scenes.items():
+        kind = "static" if scene.analysis.static else f"{scene.duration:g} s"
+        print(f"{name:{width}s}  {len(scene.beams)} beam{'s' if len(scene.beams) > 1 else ' '}  {kind:>7s}  "
+              f"{scene.title}")
+    print(f"(bundled in {next(iter(bundled_scenes().values())).parent}; a name works wherever a scene file does)")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="beamval", description="Cross-validation of elasto-plastic beam models.")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a model on one or more scene files and write HDF5 results")
-    r.add_argument("scenes", nargs="+", help="scene TOML files")
+    r.add_argument("scenes", nargs="+", help="scene TOML files, or names of bundled scenes (beamval scenes)")
     r.add_argument("--model", choices=MODELS, default="modal")
     r.add_argument("--out", help="result file (default results/<scene>.<model>.h5)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -161,7 +173,7 @@ def parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_bench)
     c = sub.add_parser("compare", help="run both models on a scene (or read their results) and compare them; "
                                        "exits 1 when an acceptance threshold of the scene is exceeded")
-    c.add_argument("scene")
+    c.add_argument("scene", help="a scene TOML file or a bundled scene's name")
     c.add_argument("--modal-result", help="use this modal result file instead of running the modal model")
     c.add_argument("--fem-result", help="use this FE result file instead of running the FE reference")
     c.add_argument("--out", default="results", help="folder for the result files of the runs (default results)")
@@ -172,13 +184,15 @@ def parser() -> argparse.ArgumentParser:
     c.set_defaults(func=_compare)
     rp = sub.add_parser("report", help="run both models on scenes (default: the paper's four) and write the "
                                        "HTML validation report")
-    rp.add_argument("scenes", nargs="*", help="scene TOML files (default: scenes/paper_*.toml)")
+    rp.add_argument("scenes", nargs="*", help="scene TOML files or bundled scene names (default: the paper's four)")
     rp.add_argument("--out", default="reports", help="report folder (default reports)")
     rp.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     rp.add_argument("--quiet", action="store_true", help="no progress bar")
     rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
                                                           "with warnings")
     rp.set_defaults(func=_report)
+    sc = sub.add_parser("scenes", help="list the bundled scenes; their names work wherever a scene file does")
+    sc.set_defaults(func=_scenes)
     return p
 
 

@@ -16,9 +16,10 @@ from .results import Result, ResultError, read_result, scene_sha256
 FIX = "Re-run the model on this scene, or pass --force to use the files anyway"
 
 
-def mismatches(result: Result, scene, model: str, analysis: str = "dynamic") -> list[str]:
+def mismatches(result: Result, scene, model: str) -> list[str]:
     """Why ``result`` is not the ``model`` run of ``scene``: one sentence per reason, naming the file."""
     reasons = []
+    analysis = scene.analysis.type
     expected = scene_sha256(scene.text)
     if result.scene_sha256 != expected:
         reasons.append(f"{result.path} was computed from another scene or an edited one (scene "
@@ -30,8 +31,9 @@ def mismatches(result: Result, scene, model: str, analysis: str = "dynamic") -> 
         reasons.append(f"{result.path} is a {result.analysis} analysis, not the {analysis} one asked for")
     # a failed or interrupted run says so in its status and is compared up to its end
     if result.status == "ok" and result.t_end < scene.duration - 0.5 * scene.output_interval:
-        reasons.append(f"{result.path} ends at t = {result.t_end:.6g} s with status ok, but the scene runs "
-                       f"to {scene.duration:.6g} s (a shorter run)")
+        where, end = ((f"step fraction {result.t_end:.6g}", "1") if analysis == "static" else
+                      (f"t = {result.t_end:.6g} s", f"{scene.duration:.6g} s"))
+        reasons.append(f"{result.path} ends at {where} with status ok, but the scene runs to {end} (a shorter run)")
     return reasons
 
 
@@ -41,11 +43,10 @@ def _settle(scene, reasons: list[str], force: bool) -> list[str]:
     return reasons
 
 
-def check_against_scene(result: Result, scene, model: str, force: bool = False,
-                        analysis: str = "dynamic") -> list[str]:
+def check_against_scene(result: Result, scene, model: str, force: bool = False) -> list[str]:
     """Refuse (ResultError) a result that is not the ``model`` run of ``scene``; with ``force``,
     return the reasons as warnings instead."""
-    return _settle(scene, mismatches(result, scene, model, analysis), force)
+    return _settle(scene, mismatches(result, scene, model), force)
 
 
 def _same_file(a: str, b: str) -> bool:

@@ -369,8 +369,29 @@ def _analysis(r: _Reader, table) -> Analysis:
     return Analysis("static", steps, control)
 
 
+BUNDLED = Path(__file__).resolve().parent / "scenes"
+PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
+
+
+def bundled_scenes() -> dict[str, Path]:
+    """The scenes that ship with the package, by name (the file name without .toml)."""
+    return {p.stem: p for p in sorted(BUNDLED.glob("*.toml"))}
+
+
+def scene_file(name_or_path) -> Path:
+    """A scene file's path: the path itself if it names a file, else the bundled scene of that name."""
+    path = Path(name_or_path)
+    if path.exists() or path.suffix == ".toml" or len(path.parts) > 1:
+        return path
+    return bundled_scenes().get(str(name_or_path), path)
+
+
 def load_scene(path) -> Scene:
-    path = Path(path)
+    """The scene of a file path, or of a bundled scene's name (``beamval scenes`` lists them)."""
+    path = scene_file(path)
+    if not path.exists():
+        raise SceneError(path, "(file)", "no such file, and no bundled scene has that name; the bundled ones are "
+                                         + ", ".join(bundled_scenes()))
     try:
         raw = path.read_bytes()
     except OSError as e:

@@ -15,9 +15,10 @@ import pytest
 
 from comparisons import runs
 from comparisons.cli import main
+from comparisons.scene import BUNDLED
 
 ROOT = Path(__file__).resolve().parent.parent
-BASE = tomllib.loads((ROOT / "scenes" / "paper_single_epp.toml").read_text())
+BASE = tomllib.loads((BUNDLED / "paper_single_epp.toml").read_text())
 
 
 def toml_value(v) -> str:

@@ -1,18 +1,17 @@
 """The adaptive RK4 driver: it integrates the same equations as DOPRI5, is fourth order, and saves
 right-hand sides where the axial modes hold an explicit step at its stability limit."""
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from comparisons.scene import load_scene
+from comparisons.scene import BUNDLED, load_scene
 from comparisons.to_modal import run_modal
 from modal_model import Beam, ModalOptions, Pin, System, simulate
 
 from conftest import PAPER
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+SCENES = BUNDLED
 
 
 @pytest.fixture(scope="module")

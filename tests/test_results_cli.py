@@ -1,12 +1,12 @@
 """Result files round-trip, the CSV uses MODEL.md's column names, and a failed run keeps its samples."""
-from pathlib import Path
 
 import numpy as np
 
 from comparisons.cli import main
 from comparisons.results import read_result
+from comparisons.scene import BUNDLED
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+SCENES = BUNDLED
 
 
 def short_scene(tmp_path, name="paper_double_elastic", duration="0.05"):

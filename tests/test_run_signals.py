@@ -17,11 +17,11 @@ import fem_reference
 import modal_model
 from comparisons.results import read_result
 from comparisons.runs import _SignalsStop, run_scene
-from comparisons.scene import load_scene
+from comparisons.scene import BUNDLED, load_scene
 from comparisons.to_fem import fem_options, fem_system
 from comparisons.to_modal import modal_options, modal_system
 
-SCENE = Path(__file__).resolve().parent.parent / "scenes" / "paper_single_epp.toml"
+SCENE = BUNDLED / "paper_single_epp.toml"
 PROGRESS = re.compile(r"(\d+\.\d+)/(\d+\.\d+) s")
 
 

@@ -3,9 +3,9 @@ from pathlib import Path
 
 import pytest
 
-from comparisons.scene import SceneError, load_scene, parse_scene
+from comparisons.scene import BUNDLED, SceneError, load_scene, parse_scene
 
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
+SCENES = BUNDLED
 BASE = (SCENES / "paper_single_epp.toml").read_text()
 
 
@@ -49,3 +49,30 @@ def test_readme_documents_every_option_and_range():
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
     for table in (modal_documentation(), fem_documentation(), ranges_documentation()):
         assert table in readme
+
+
+def test_a_bundled_scene_is_found_by_name(tmp_path, monkeypatch, capsys):
+    from comparisons.cli import main
+    from comparisons.scene import bundled_scenes
+    monkeypatch.chdir(tmp_path)                 # from any folder
+    assert load_scene("paper_single_epp").text == (SCENES / "paper_single_epp.toml").read_text()
+    with pytest.raises(SceneError, match="no bundled scene has that name; the bundled ones are cantilever"):
+        load_scene("paper_single_ep")
+    assert main(["scenes"]) == 0
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()[:-1]]
+    assert listed == list(bundled_scenes()) and "paper_double_epp" in listed
+
+
+@pytest.mark.slow
+def test_the_wheel_ships_the_bundled_scenes(tmp_path):
+    """What a non-editable install gets: the package data of a built wheel (pip fetches the build
+    backend, so this runs with the slow studies)."""
+    import subprocess
+    import sys
+    import zipfile
+    root = SCENES.parent.parent
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
+                    str(tmp_path), str(root)], check=True, capture_output=True)
+    wheel, = tmp_path.glob("beamval-*.whl")
+    shipped = {Path(n).name for n in zipfile.ZipFile(wheel).namelist() if n.startswith("comparisons/scenes/")}
+    assert shipped == {p.name for p in SCENES.glob("*.toml")} and len(shipped) >= 5

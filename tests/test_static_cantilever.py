@@ -9,16 +9,15 @@ and the tip lies at (sin(kappa l) / kappa, (1 - cos(kappa l)) / kappa); the surf
 plastic strain is kappa h / 2 - sigma_y / E. Both models are run through the harness too.
 """
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import fem_reference as fe
 import modal_model as mm
+from comparisons.scene import BUNDLED
 from modal_model.statics import solve_static
 
-ROOT = Path(__file__).resolve().parent.parent
 E, SIGMA_Y, B, H, L = 2.1e11, 5e6, 0.004, 0.004, 1.0
 M_Y = SIGMA_Y * B * H**2 / 6
 KAPPA_Y = 2 * SIGMA_Y / (E * H)
@@ -129,7 +128,7 @@ def test_the_shipped_static_scene_runs_in_both_models_and_compares(tmp_path, cap
     model's discretisation error (0.5% at 12 modes, above)."""
     from comparisons.cli import main
     from comparisons.results import read_result
-    scene = ROOT / "scenes" / "cantilever_end_moment_epp.toml"
+    scene = BUNDLED / "cantilever_end_moment_epp.toml"
     paths = {m: tmp_path / f"{m}.h5" for m in ("modal", "fem")}
     for m, p in paths.items():
         assert main(["run", str(scene), "--model", m, "--out", str(p), "--quiet"]) == 0
