@@ -28,8 +28,12 @@ PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elasti
 RUNNER = r"""
 import json, sys, time
 import numpy as np
-from comparisons.scene import load_scene
-from comparisons.runs import RUNNERS
+try:                                   # the harness's layout since its sub-packages
+    from comparisons.scenes.reader import load_scene
+    from comparisons.runs.run import RUNNERS
+except ImportError:
+    from comparisons.scene import load_scene
+    from comparisons.runs import RUNNERS
 scene_path, model, out, repeat = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
 scene = load_scene(scene_path)
 walls = []
@@ -72,7 +76,8 @@ def run(tree: Path, scene: str, model: str, repeat: int) -> tuple[dict, dict]:
     out.parent.mkdir(parents=True, exist_ok=True)
     env = {"PYTHONPATH": str(tree), "PATH": "/usr/bin:/bin", "OPENBLAS_NUM_THREADS": "1",
            "NUMBA_NUM_THREADS": "1", "HOME": str(Path.home())}
-    scenes = tree / "comparisons" / "scenes" if (tree / "comparisons" / "scenes").is_dir() else tree / "scenes"
+    scenes = next(p for p in (tree / "comparisons" / "scenes" / "bundled", tree / "comparisons" / "scenes",
+                              tree / "scenes") if p.is_dir())
     proc = subprocess.run([sys.executable, "-c", RUNNER, str(scenes / f"{scene}.toml"), model, str(out),
                            str(repeat)], cwd=tree, env=env, capture_output=True, text=True)
     if proc.returncode != 0:

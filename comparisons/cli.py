@@ -8,9 +8,9 @@ from pathlib import Path
 
 from modal_model.options import OptionError
 
-from . import bench, results
-from .runs import MODELS, RunInterrupted, default_output, run_scene
-from .scene import SceneError, load_scene
+from .runs import bench, results
+from .runs.run import MODELS, RunInterrupted, default_output, run_scene
+from .scenes.reader import SceneError, load_scene
 
 
 MAX_SECONDS = 1e4           # as a scene's duration
@@ -68,9 +68,9 @@ def _bench(args) -> int:
 
 
 def _compare(args) -> int:
-    from . import compare
-    from .parallel import Task, cost, run_tasks
-    from .provenance import check_pair
+    from .metrics import compare
+    from .runs.parallel import Task, cost, run_tasks
+    from .runs.provenance import check_pair
 
     scene = load_scene(args.scene)
     paths = {"modal": args.modal_result, "fem": args.fem_result}
@@ -107,8 +107,8 @@ def _compare(args) -> int:
 
 
 def _report(args) -> int:
-    from . import report
-    from .scene import PAPER_SCENES
+    from .report import pipeline as report
+    from .scenes.reader import PAPER_SCENES
 
     paths = args.scenes or list(PAPER_SCENES)
     index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
@@ -139,7 +139,7 @@ def at_least_one(text: str) -> int:
 
 
 def _scenes(args) -> int:
-    from .scene import bundled_scenes
+    from .scenes.reader import bundled_scenes
     scenes = {name: load_scene(path) for name, path in bundled_scenes().items()}
     width = max(map(len, scenes))
     for name, scene in scenes.items():

@@ -133,7 +133,7 @@ def test_beam_snapshots_agree_with_the_series_they_were_taken_with(report):
     """The pictures' centre lines are the runs' own state: the chord of each snapshot gives theta_i
     (exactly, both define it as atan2 of tip - root), beams stay joined at the hinge, and the point at
     l/2 sits w_mid_i off the chord (a station of both: a node of the FE mesh, a probe of the modal model)."""
-    from comparisons.results import read_result
+    from comparisons.runs.results import read_result
 
     out, scene = report
     for model in ("fem", "modal"):

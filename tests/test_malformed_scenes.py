@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from comparisons import runs
+from comparisons.runs import run as runs
 from comparisons.cli import main
-from comparisons.scene import BUNDLED
+from comparisons.scenes.reader import BUNDLED
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = tomllib.loads((BUNDLED / "paper_single_epp.toml").read_text())
@@ -216,7 +216,7 @@ def write(tmp_path, name, doc) -> Path:
 
 
 def test_the_battery_is_large_and_its_base_scene_is_valid(tmp_path):
-    from comparisons.scene import load_scene
+    from comparisons.scenes.reader import load_scene
     assert len(CASES) >= 80 and len({c[0] for c in CASES}) == len(CASES)
     scene = load_scene(write(tmp_path, "base", copy.deepcopy(BASE)))
     assert scene.fem == {"elements_per_beam": 40, "dt": 2.5e-5}
@@ -252,8 +252,8 @@ def test_a_file_that_is_not_utf8_is_refused(tmp_path, capsys, no_computation):
 
 def test_a_probe_column_is_an_acceptance_key(tmp_path):
     """Probe names hold a dot; the key splits at the last one, in the scene reader as in the check."""
-    from comparisons.metrics import check_thresholds
-    from comparisons.scene import load_scene
+    from comparisons.metrics.series import check_thresholds
+    from comparisons.scenes.reader import load_scene
     doc = copy.deepcopy(BASE)
     doc["output"]["probes"] = [0.5, 0.25]
     doc["acceptance"] = {"w_at_0.25_1.max_rel": 0.1, "eps_p_top_at_0.25_1.rms_rel": 0.2}

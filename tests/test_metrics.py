@@ -1,10 +1,10 @@
-"""comparisons.metrics against analytic or hand-computed values; tolerances derived in place."""
+"""comparisons.metrics.series against analytic or hand-computed values; tolerances derived in place."""
 import math
 
 import numpy as np
 import pytest
 
-from comparisons import metrics as m
+from comparisons.metrics import series as m
 
 H = 1e-3                                  # the models' output interval
 T_RUN = np.arange(2001) * H               # the paper's 2 s at 1 kHz, built as i * dt like the models

@@ -5,8 +5,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from comparisons.scene import BUNDLED, load_scene
-from comparisons.to_modal import run_modal
+from comparisons.scenes.reader import BUNDLED, load_scene
+from comparisons.scenes.to_modal import run_modal
 from modal_model import Beam, ModalOptions, Pin, System, simulate
 
 from conftest import PAPER
@@ -43,7 +43,7 @@ def test_rk4_needs_far_fewer_right_hand_sides_with_dynamic_axial_modes(single_el
 @pytest.mark.parametrize("integrator", ["rk4", "dopri5"])
 def test_progress_pauses_do_not_change_the_steps(single_elastic, integrator):
     """Only the end and the pictures' instants are landed on; a progress pause takes the next step as it comes."""
-    from comparisons.to_modal import modal_options, modal_system
+    from comparisons.scenes.to_modal import modal_options, modal_system
     system, options = modal_system(single_elastic), modal_options(single_elastic, integrator=integrator)
     reported = []
     runs = [simulate(system, 0.1, 1e-3, options, chunks=100, progress=lambda t, t_end: reported.append(t)),

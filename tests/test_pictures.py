@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import comparisons
-from comparisons.pictures import (BeamShape, choose_magnification, magnified_centreline, refined,
+from comparisons.report.pictures import (BeamShape, choose_magnification, magnified_centreline, refined,
                                   render_beams, swept_solid)
 
 L, B, H = 1.0, 0.004, 0.004
@@ -94,7 +94,7 @@ def test_straight_solid_is_the_box_of_the_section_swept_along_the_chord():
 @pytest.fixture(scope="module")
 def offscreen():
     # In a child process: where EGL is missing, VTK may abort the process rather than raise.
-    probe = "from comparisons.pictures import offscreen_rendering_works as w; raise SystemExit(0 if w() else 1)"
+    probe = "from comparisons.report.pictures import offscreen_rendering_works as w; raise SystemExit(0 if w() else 1)"
     # the child imports the same package as this process
     root = str(Path(comparisons.__file__).resolve().parent.parent)
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [root, os.environ.get("PYTHONPATH")])))

@@ -10,12 +10,12 @@ import h5py
 import numpy as np
 import pytest
 
-from comparisons import report
+from comparisons.report import pipeline as report
 from comparisons.cli import main
-from comparisons.parallel import Outcome, Task
-from comparisons.provenance import check_against_scene
-from comparisons.results import ResultError, check_writable, read_result, write_result
-from comparisons.scene import parse_scene
+from comparisons.runs.parallel import Outcome, Task
+from comparisons.runs.provenance import check_against_scene
+from comparisons.runs.results import ResultError, check_writable, read_result, write_result
+from comparisons.scenes.reader import parse_scene
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -159,8 +159,8 @@ def test_a_result_records_what_it_was_computed_from(tmp_path):
 WRITER = textwrap.dedent("""
     import sys
     import numpy as np
-    from comparisons.results import write_result
-    from comparisons.scene import parse_scene
+    from comparisons.runs.results import write_result
+    from comparisons.scenes.reader import parse_scene
     path, k, text = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     scene = parse_scene(text, "tiny.toml")
     t = np.arange(5001) * 1e-3

@@ -3,8 +3,8 @@
 import numpy as np
 
 from comparisons.cli import main
-from comparisons.results import read_result
-from comparisons.scene import BUNDLED
+from comparisons.runs.results import read_result
+from comparisons.scenes.reader import BUNDLED
 
 SCENES = BUNDLED
 

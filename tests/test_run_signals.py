@@ -15,11 +15,11 @@ import pytest
 
 import fem_reference
 import modal_model
-from comparisons.results import read_result
-from comparisons.runs import _SignalsStop, run_scene
-from comparisons.scene import BUNDLED, load_scene
-from comparisons.to_fem import fem_options, fem_system
-from comparisons.to_modal import modal_options, modal_system
+from comparisons.runs.results import read_result
+from comparisons.runs.run import _SignalsStop, run_scene
+from comparisons.scenes.reader import BUNDLED, load_scene
+from comparisons.scenes.to_fem import fem_options, fem_system
+from comparisons.scenes.to_modal import modal_options, modal_system
 
 SCENE = BUNDLED / "paper_single_epp.toml"
 PROGRESS = re.compile(r"(\d+\.\d+)/(\d+\.\d+) s")
@@ -201,7 +201,7 @@ class Escaped(Exception):
 
 
 def test_a_second_signal_while_writing_waits_for_the_whole_file(tmp_path, monkeypatch):
-    import comparisons.runs as runs
+    import comparisons.runs.run as runs
     scene = replace(load_scene(SCENE), duration=0.3)
     out = tmp_path / "partial.modal.h5"
     real_write = runs.write_result

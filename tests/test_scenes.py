@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from comparisons.scene import BUNDLED, SceneError, load_scene, parse_scene
+from comparisons.scenes.reader import BUNDLED, SceneError, load_scene, parse_scene
 
 SCENES = BUNDLED
 BASE = (SCENES / "paper_single_epp.toml").read_text()
@@ -43,7 +43,7 @@ def test_beam_without_joint_is_refused():
 
 
 def test_readme_documents_every_option_and_range():
-    from comparisons.scene import ranges_documentation
+    from comparisons.scenes.reader import ranges_documentation
     from fem_reference.options import documentation as fem_documentation
     from modal_model.options import documentation as modal_documentation
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
@@ -53,7 +53,7 @@ def test_readme_documents_every_option_and_range():
 
 def test_a_bundled_scene_is_found_by_name(tmp_path, monkeypatch, capsys):
     from comparisons.cli import main
-    from comparisons.scene import bundled_scenes
+    from comparisons.scenes.reader import bundled_scenes
     monkeypatch.chdir(tmp_path)                 # from any folder
     assert load_scene("paper_single_epp").text == (SCENES / "paper_single_epp.toml").read_text()
     with pytest.raises(SceneError, match="no bundled scene has that name; the bundled ones are cantilever"):

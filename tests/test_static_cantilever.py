@@ -15,7 +15,7 @@ import pytest
 
 import fem_reference as fe
 import modal_model as mm
-from comparisons.scene import BUNDLED
+from comparisons.scenes.reader import BUNDLED
 from modal_model.statics import solve_static
 
 E, SIGMA_Y, B, H, L = 2.1e11, 5e6, 0.004, 0.004, 1.0
@@ -127,7 +127,7 @@ def test_the_shipped_static_scene_runs_in_both_models_and_compares(tmp_path, cap
     """The bundled cantilever scene through beamval run and compare: tip curves agree to the modal
     model's discretisation error (0.5% at 12 modes, above)."""
     from comparisons.cli import main
-    from comparisons.results import read_result
+    from comparisons.runs.results import read_result
     scene = BUNDLED / "cantilever_end_moment_epp.toml"
     paths = {m: tmp_path / f"{m}.h5" for m in ("modal", "fem")}
     for m, p in paths.items():

@@ -6,7 +6,7 @@ import time
 import fem_reference as fe
 
 from .histories import rotation_history
-from .scene import Scene, SceneError, fem_options_from
+from .reader import Scene, SceneError, fem_options_from
 from .to_modal import control_of
 
 

@@ -11,9 +11,9 @@ from dataclasses import asdict, is_dataclass
 
 from . import snapshots
 from .results import check_writable, write_result
-from .scene import Scene
-from .to_fem import fem_options, run_fem
-from .to_modal import run_modal
+from ..scenes.reader import Scene
+from ..scenes.to_fem import fem_options, run_fem
+from ..scenes.to_modal import run_modal
 
 MODELS = ("modal", "fem")
 XDMF_FRAME_INTERVAL = 0.01        # s

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .scene import PAPER_SCENES, load_scene
-from .to_modal import run_modal
+from ..scenes.reader import PAPER_SCENES, load_scene
+from ..scenes.to_modal import run_modal
 
 # quasi-static axial modes, so nothing stiff is integrated, and tolerances on the slow motion that keep
 # the single pendulums and the elastic double within 5e-3 of peak of their scene's run (the

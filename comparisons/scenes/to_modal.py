@@ -4,7 +4,7 @@ from __future__ import annotations
 import modal_model as mm
 from modal_model.statics import solve_static
 
-from .scene import Scene
+from .reader import Scene
 
 
 def modal_system(scene: Scene) -> mm.System:

@@ -1,31 +1,25 @@
-"""``beamval report``: both models on each scene, compared, written as self-contained HTML.
-
-reports/
-    index.html                the paper's claims checked on both models, one line per scene
-    <scene>.html              figures, metric table, acceptance, runs, pictures, scene file
-    data/<scene>.<model>.h5   the result files the pages were made from
-    data/<scene>.fem.mesh.xdmf (+ .h5)   the FE reference's deformed beams, for ParaView
-"""
+"""The report's pages: one per scene (figures, metric table, acceptance, runs, pictures, scene
+file) and the index (one line per scene, where the models part, the paper's claims)."""
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import compare, figures, html, metrics
-from .parallel import Task, cost, run_tasks
-from .provenance import read_pair
-from .quantities import split_acceptance_key
-from .scene import Scene, load_scene
+from ..metrics import compare
+from ..metrics import series as metrics
+from ..quantities import split_acceptance_key
+from ..scenes.reader import Scene
+from . import figures, html
+from .claims import PAIRS
 
-MODELS = ("fem", "modal")
 MODEL_TITLES = {"fem": "FE reference", "modal": "modal model"}
 
 
 @dataclass
 class ScenePage:
+    """What a scene's page shows: its comparison, or the problem that prevented one."""
     scene: Scene
     file: str
     comparison: compare.Comparison | None
@@ -33,71 +27,9 @@ class ScenePage:
     problem: str = ""
 
 
-def result_path(data: Path, scene: Scene, model: str) -> Path:
-    return data / f"{scene.name}.{model}.h5"
-
-
-PAGE_COST = 8.0          # a page's figures and pictures, in the units of parallel.cost
-
-
-def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False) -> Path:
-    """Run, compare and write; returns the index page. Scenes are all validated before any run.
-
-    A scene's page is built by the same workers as soon as its two runs are in, while the
-    longer runs go on."""
-    t0 = time.perf_counter()
-    scenes = [load_scene(p) for p in scene_paths]
-    out, data = Path(out_dir), Path(out_dir) / "data"
-    out.mkdir(parents=True, exist_ok=True)
-    tasks, durations, costs = [], [], []
-    for s in scenes:
-        for m in MODELS:
-            task = Task(str(s.path), m, str(result_path(data, s, m)))
-            tasks += [task]
-            durations.append(s.duration)
-            costs.append(cost(task, s))
-    done: dict[str, dict] = {}
-
-    def after(outcome):
-        runs = done.setdefault(outcome.task.scene_path, {})
-        runs[outcome.task.model] = outcome
-        if len(runs) == len(MODELS):
-            return write_scene_page, (outcome.task.scene_path, str(out), runs, force), PAGE_COST
-        return None
-
-    run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
-    pages = [_scene_summary(s, data, done[str(s.path)], force, warn=True) for s in scenes]
-    claims = paper_claims([p for p in pages if p.comparison is not None])
-    index = out / "index.html"
-    index.write_text(_index(pages, claims, time.perf_counter() - t0))
-    return index
-
-
-def _problem(outcomes: dict) -> str:
-    return "; ".join(f"{MODEL_TITLES[m]}: {o.message}" for m, o in outcomes.items() if o.status.startswith("error"))
-
-
-def _scene_summary(scene: Scene, data: Path, outcomes: dict, force: bool = False, warn: bool = False) -> ScenePage:
-    """The comparison again, in this process (cheap: metrics only), for the index and the claims."""
-    problem = _problem(outcomes)
-    cmp = None
-    if not problem:
-        cmp = compare.compare_results(scene, *read_pair(scene, result_path(data, scene, "modal"),
-                                                        result_path(data, scene, "fem"), force, warn))
-    return ScenePage(scene, f"{scene.name}.html", cmp, outcomes, problem)
-
-
-def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool = False) -> str:
-    """One scene's page from its result files (runs in a worker process)."""
-    scene, out = load_scene(scene_path), Path(out_dir)
-    page = _scene_summary(scene, out / "data", outcomes, force)      # its warnings are printed by build
-    (out / page.file).write_text(_scene_html(page, out / "data"))
-    return page.file
-
-
 # ---------------------------------------------------------------- scene page
 
-def _scene_html(page: ScenePage, data: Path) -> str:
+def scene_html(page: ScenePage, data: Path) -> str:
     s = page.scene
     parts = [f"<h1>{html.esc(s.title)}</h1>", f'<p><a href="index.html">all scenes</a> · scene file '
              f"<code>{html.esc(s.path)}</code></p>"]
@@ -263,83 +195,6 @@ def _runs_html(c: compare.Comparison, outcomes: dict) -> str:
     return "".join(out)
 
 
-# ---------------------------------------------------------------- the paper's claims
-
-PAIRS = (("paper_single_elastic", "paper_single_epp"), ("paper_double_elastic", "paper_double_epp"))
-
-
-def paper_claims(pages: list[ScenePage]) -> list[dict]:
-    """Each claim of MODEL.md section 1, evaluated on each model; rows of the index's claims table."""
-    found = {p.scene.name: p.comparison for p in pages}
-    claims = []
-    for elastic, plastic in PAIRS:
-        if elastic not in found or plastic not in found:
-            continue
-        ce, cp = found[elastic], found[plastic]
-        for q in ("w_mid_1", "M_mid_1"):
-            per = {}
-            for m in ("modal", "fem"):
-                a = abs(metrics.time_mean(getattr(ce, m).t, getattr(ce, m).series[q]))
-                b = abs(metrics.time_mean(getattr(cp, m).t, getattr(cp, m).series[q]))
-                per[m] = (b > a, f"|mean| {a:.3g} → {b:.3g}")
-            claims.append({"claim": f"{plastic}: |mean({q})| grows with plasticity", **per})
-        per = {}
-        for m in ("modal", "fem"):
-            de = metrics.amplitude_decay_ratio(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"])
-            dp = metrics.amplitude_decay_ratio(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"])
-            per[m] = (dp < de, f"decay ratio {de:.3g} → {dp:.3g}")
-        claims.append({"claim": f"{plastic}: the w_mid_1 vibration amplitude decays with plasticity", **per})
-        per = {}
-        floor = compare.vibration_floor_hz(cp.scene)
-        for m in ("modal", "fem"):
-            fe = metrics.dominant_frequency(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"], min_hz=floor)
-            fp = metrics.dominant_frequency(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"], min_hz=floor)
-            change = (fp - fe) / fe
-            per[m] = (abs(change) < 0.05, f"{fe:.4g} Hz → {fp:.4g} Hz ({100 * change:+.2g}%)")
-        claims.append({"claim": f"{plastic}: plasticity barely changes the w_mid_1 frequency (< 5%)", **per})
-    if "paper_double_epp" in found:
-        c = found["paper_double_epp"]
-        for fibre in ("bot", "top"):
-            per = {}
-            for m in ("modal", "fem"):
-                r = getattr(c, m)
-                inner = float(np.max(np.abs(r.series[f"eps_p_{fibre}_1"])))
-                outer = float(np.max(np.abs(r.series[f"eps_p_{fibre}_2"])))
-                per[m] = (inner > outer, f"inner {inner:.3g}, outer {outer:.3g}")
-            claims.append({"claim": f"paper_double_epp: inner midspan plastic strain ({fibre} fibre) exceeds "
-                                    f"the outer beam's", **per})
-        per = {}
-        for m in ("modal", "fem"):
-            ts = sorted(c.fast_changes.get(m, []))
-            near = all(min(abs(t - p) for t in ts) < 0.05 for p in compare.PAPER_FAST_CHANGE_TIMES) if ts else False
-            per[m] = (near, "fastest at " + ", ".join(f"{t:.3f}" for t in ts) + " s")
-        claims.append({"claim": "paper_double_epp: the outer beam's angular acceleration changes fastest near "
-                                "0.6 s and 0.91 s (within 0.05 s)", **per})
-        per = {}
-        for m in ("modal", "fem"):
-            r = getattr(c, m)
-            shares = [growth_near(r.t, r.series[f"eps_p_{f}_{i}"], compare.PAPER_FAST_CHANGE_TIMES, 0.05)
-                      for i in (1, 2) for f in ("bot", "top")]
-            shares = [s for s in shares if s is not None]
-            yields_at_both = bool(shares) and all(min(s) > 0.01 for s in shares)
-            per[m] = (yields_at_both, "share of each midspan fibre's plastic strain change within 0.05 s of "
-                      "0.6 s / 0.91 s: " + "; ".join(f"{100 * a:.0f}% / {100 * b:.0f}%" for a, b in shares))
-        claims.append({"claim": "paper_double_epp: the midspan fibres yield near those instants (more than 1% of "
-                                "each one's plastic strain change within 0.05 s of each)", **per})
-    return claims
-
-
-def growth_near(t, x, instants, window: float):
-    """Per instant, the share of the total variation of x (its plastic strain history) that
-    happens within ``window`` of it; None for a fibre that never yields."""
-    dx = np.abs(np.diff(np.asarray(x, float)))
-    total = dx.sum()
-    if total == 0:
-        return None
-    mid = 0.5 * (t[1:] + t[:-1])
-    return [float(dx[np.abs(mid - s) <= window].sum() / total) for s in instants]
-
-
 # ---------------------------------------------------------------- index
 
 def index_findings(pages: list[ScenePage]) -> list[str]:
@@ -383,7 +238,7 @@ def _pair_figures(pages: list[ScenePage]) -> str:
     return "".join(out)
 
 
-def _index(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
+def index_html(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
     parts = ["<h1>Validation report: modal model against the FE reference</h1>",
              f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
              "the metric table, the runs and the scene file.</p>", "<h2>Scenes</h2>"]

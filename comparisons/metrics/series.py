@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from .quantities import ENERGY_METRICS, ENERGY_QUANTITY, METRIC_KEYS, ROW_KEYS, split_acceptance_key
+from ..quantities import ENERGY_METRICS, ENERGY_QUANTITY, METRIC_KEYS, ROW_KEYS, split_acceptance_key
 
 # Two time grids are "the same" when every sample agrees to this fraction of the span:
 # the models write t = i * dt, so equal grids agree to rounding, far below this.

@@ -9,10 +9,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import metrics
-from .quantities import beam_columns
-from .results import Result
-from .scene import Scene
+from . import series as metrics
+from ..quantities import beam_columns
+from ..runs.results import Result
+from ..scenes.reader import Scene
 
 PAPER_FAST_CHANGE_TIMES = (0.6, 0.91)      # the outer beam's angular acceleration, MODEL.md section 1
 FAST_CHANGES = 4                           # the paper's two, and the two of the swing back within 2 s

@@ -19,7 +19,7 @@ from fem_reference.options import validate_option as validate_fem_option
 from modal_model.options import SPECS as MODAL_SPECS
 from modal_model.options import ModalOptions, OptionError, validate_option
 
-from .quantities import ENERGY_QUANTITY, acceptance_problem, beam_columns
+from ..quantities import ENERGY_QUANTITY, acceptance_problem, beam_columns
 
 
 class SceneError(ValueError):
@@ -369,7 +369,7 @@ def _analysis(r: _Reader, table) -> Analysis:
     return Analysis("static", steps, control)
 
 
-BUNDLED = Path(__file__).resolve().parent / "scenes"
+BUNDLED = Path(__file__).resolve().parent / "bundled"
 PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elastic", "paper_double_epp")
 
 

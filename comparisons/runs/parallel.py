@@ -42,8 +42,8 @@ def _single_threaded_env() -> None:
 
 def _run(task: Task, queue) -> Outcome:
     _single_threaded_env()
-    from .runs import run_scene
-    from .scene import load_scene
+    from .run import run_scene
+    from ..scenes.reader import load_scene
 
     t0 = time.perf_counter()
     try:
@@ -73,8 +73,8 @@ def _compile(scene_paths: list[str], model: str) -> float:
     _single_threaded_env()
     from dataclasses import replace
 
-    from .runs import RUNNERS
-    from .scene import load_scene
+    from .run import RUNNERS
+    from ..scenes.reader import load_scene
 
     t0 = time.perf_counter()
     for path in scene_paths:

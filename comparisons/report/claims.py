@@ -1,0 +1,82 @@
+"""The paper's claims (MODEL.md section 1), each evaluated on both models' comparisons."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..metrics import compare
+from ..metrics import series as metrics
+
+PAIRS = (("paper_single_elastic", "paper_single_epp"), ("paper_double_elastic", "paper_double_epp"))
+
+
+def paper_claims(pages: list) -> list[dict]:
+    """Each claim of MODEL.md section 1, evaluated on each model; rows of the index's claims table.
+    ``pages``: the report's ScenePages that hold a comparison."""
+    found = {p.scene.name: p.comparison for p in pages}
+    claims = []
+    for elastic, plastic in PAIRS:
+        if elastic not in found or plastic not in found:
+            continue
+        ce, cp = found[elastic], found[plastic]
+        for q in ("w_mid_1", "M_mid_1"):
+            per = {}
+            for m in ("modal", "fem"):
+                a = abs(metrics.time_mean(getattr(ce, m).t, getattr(ce, m).series[q]))
+                b = abs(metrics.time_mean(getattr(cp, m).t, getattr(cp, m).series[q]))
+                per[m] = (b > a, f"|mean| {a:.3g} → {b:.3g}")
+            claims.append({"claim": f"{plastic}: |mean({q})| grows with plasticity", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            de = metrics.amplitude_decay_ratio(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"])
+            dp = metrics.amplitude_decay_ratio(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"])
+            per[m] = (dp < de, f"decay ratio {de:.3g} → {dp:.3g}")
+        claims.append({"claim": f"{plastic}: the w_mid_1 vibration amplitude decays with plasticity", **per})
+        per = {}
+        floor = compare.vibration_floor_hz(cp.scene)
+        for m in ("modal", "fem"):
+            fe = metrics.dominant_frequency(getattr(ce, m).t, getattr(ce, m).series["w_mid_1"], min_hz=floor)
+            fp = metrics.dominant_frequency(getattr(cp, m).t, getattr(cp, m).series["w_mid_1"], min_hz=floor)
+            change = (fp - fe) / fe
+            per[m] = (abs(change) < 0.05, f"{fe:.4g} Hz → {fp:.4g} Hz ({100 * change:+.2g}%)")
+        claims.append({"claim": f"{plastic}: plasticity barely changes the w_mid_1 frequency (< 5%)", **per})
+    if "paper_double_epp" in found:
+        c = found["paper_double_epp"]
+        for fibre in ("bot", "top"):
+            per = {}
+            for m in ("modal", "fem"):
+                r = getattr(c, m)
+                inner = float(np.max(np.abs(r.series[f"eps_p_{fibre}_1"])))
+                outer = float(np.max(np.abs(r.series[f"eps_p_{fibre}_2"])))
+                per[m] = (inner > outer, f"inner {inner:.3g}, outer {outer:.3g}")
+            claims.append({"claim": f"paper_double_epp: inner midspan plastic strain ({fibre} fibre) exceeds "
+                                    f"the outer beam's", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            ts = sorted(c.fast_changes.get(m, []))
+            near = all(min(abs(t - p) for t in ts) < 0.05 for p in compare.PAPER_FAST_CHANGE_TIMES) if ts else False
+            per[m] = (near, "fastest at " + ", ".join(f"{t:.3f}" for t in ts) + " s")
+        claims.append({"claim": "paper_double_epp: the outer beam's angular acceleration changes fastest near "
+                                "0.6 s and 0.91 s (within 0.05 s)", **per})
+        per = {}
+        for m in ("modal", "fem"):
+            r = getattr(c, m)
+            shares = [growth_near(r.t, r.series[f"eps_p_{f}_{i}"], compare.PAPER_FAST_CHANGE_TIMES, 0.05)
+                      for i in (1, 2) for f in ("bot", "top")]
+            shares = [s for s in shares if s is not None]
+            yields_at_both = bool(shares) and all(min(s) > 0.01 for s in shares)
+            per[m] = (yields_at_both, "share of each midspan fibre's plastic strain change within 0.05 s of "
+                      "0.6 s / 0.91 s: " + "; ".join(f"{100 * a:.0f}% / {100 * b:.0f}%" for a, b in shares))
+        claims.append({"claim": "paper_double_epp: the midspan fibres yield near those instants (more than 1% of "
+                                "each one's plastic strain change within 0.05 s of each)", **per})
+    return claims
+
+
+def growth_near(t, x, instants, window: float):
+    """Per instant, the share of the total variation of x (its plastic strain history) that
+    happens within ``window`` of it; None for a fibre that never yields."""
+    dx = np.abs(np.diff(np.asarray(x, float)))
+    total = dx.sum()
+    if total == 0:
+        return None
+    mid = 0.5 * (t[1:] + t[:-1])
+    return [float(dx[np.abs(mid - s) <= window].sum() / total) for s in instants]
