@@ -111,8 +111,16 @@ def _report(args) -> int:
     from .scenes.reader import PAPER_SCENES
 
     paths = args.scenes or list(PAPER_SCENES)
-    index = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
-    print(f"written {index}")
+    try:
+        made = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
+    except report.ReportError as e:
+        print(f"beamval: {e}", file=sys.stderr)
+        return 2
+    print(f"written {made.index}")
+    if made.failed:
+        print(f"beamval report: {len(made.failed)} scene(s) failed, shown as failed on the index: "
+              + "; ".join(made.failed), file=sys.stderr)
+        return 1
     return 0
 
 

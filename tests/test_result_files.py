@@ -303,7 +303,8 @@ def test_check_against_scene_returns_the_reasons_when_forced(pair, tmp_path):
 
 def test_report_pages_refuse_results_of_another_scene(tmp_path, capsys):
     """The report reads its results back from data/: a result of another scene there (say, of a
-    scene of the same name elsewhere) is refused, and with force used with a warning."""
+    scene of the same name elsewhere) is refused (the scene's page and index line say so), and with
+    force used with a warning."""
     _, scene = make_scene(tmp_path)
     (tmp_path / "elsewhere").mkdir()
     _, other = make_scene(tmp_path / "elsewhere", density=7900.0)
@@ -312,8 +313,8 @@ def test_report_pages_refuse_results_of_another_scene(tmp_path, capsys):
     write(report.result_path(data, scene, "fem"), scene, "fem")
     outcomes = {m: Outcome(Task(str(scene.path), m, str(report.result_path(data, scene, m))), "ok", 0.1, 0.0)
                 for m in ("modal", "fem")}
-    with pytest.raises(ResultError, match="was computed from another scene or an edited one"):
-        report._scene_summary(scene, data, outcomes)
+    refused = report._scene_summary(scene, data, outcomes)
+    assert refused.comparison is None and "was computed from another scene or an edited one" in refused.problem
     page = report._scene_summary(scene, data, outcomes, force=True, warn=True)
     assert page.comparison is not None
     assert "warning: " in capsys.readouterr().err

@@ -19,6 +19,7 @@ LABELS = {
     "alpha": ("angular acceleration", "rad/s²"), "w_mid": ("midspan deflection", "m"),
     "M_mid": ("midspan moment", "N m"), "eps_p_bot": ("plastic strain, bottom fibre (y = -h/2)", "-"),
     "eps_p_top": ("plastic strain, top fibre (y = +h/2)", "-"),
+    "x_tip": ("tip position x", "m"), "y_tip": ("tip position y", "m"),
 }
 BEAM_NAMES = {1: "inner beam", 2: "outer beam"}
 
@@ -27,6 +28,10 @@ def label(column: str, n_beams: int) -> tuple[str, str]:
     """('midspan moment, inner beam', 'N m') for 'M_mid_1'."""
     quantity, _, index = column.rpartition("_")
     name, unit = LABELS.get(quantity, (quantity, ""))
+    if quantity not in LABELS and "_at_" in quantity:          # a probe: w_at_0.25 -> deflection at 0.25 l
+        q, _, x = quantity.partition("_at_")
+        base = LABELS.get(f"{q}_mid", LABELS.get(q, (q, "")))
+        name, unit = base[0].replace("midspan ", "") + f" at {x} l", base[1]
     if n_beams > 1:
         i = int(index)
         name += ", " + (BEAM_NAMES.get(i, f"beam {i}") if n_beams == 2 else f"beam {i}")
@@ -40,7 +45,7 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=()) -> bytes:
+def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)") -> bytes:
     """Both models' series; ``marks`` are instants to draw as thin vertical lines (e.g. the paper's)."""
     fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
     if x_fe is not None:
@@ -51,7 +56,7 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=()) -> by
     for m in marks:
         if m <= t_end:
             ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
-    ax.set(xlabel="t (s)", ylabel=unit, title=title)
+    ax.set(xlabel=xlabel, ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     return _png(fig)
@@ -72,16 +77,33 @@ def elastic_and_plastic(entries, title: str, unit: str) -> bytes:
     return _png(fig)
 
 
-def discrepancy(t, difference, title: str, unit: str, peak: float) -> bytes:
+def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str = "t (s)") -> bytes:
     """modal - FE on the common grid, with a right axis in percent of the reference's peak."""
     fig, ax = plt.subplots(figsize=(7.0, 2.2), layout="constrained")
     ax.plot(t, difference, color="tab:purple", lw=0.9)
     ax.axhline(0.0, color="grey", lw=0.5)
-    ax.set(xlabel="t (s)", ylabel=f"modal - FE ({unit})", title=f"discrepancy: {title}")
+    ax.set(xlabel=xlabel, ylabel=f"modal - FE ({unit})", title=f"discrepancy: {title}")
     ax.grid(alpha=0.3)
     if peak > 0:
         right = ax.secondary_yaxis("right", functions=(lambda v: 100 * v / peak, lambda p: p * peak / 100))
         right.set_ylabel("% of FE peak")
+    return _png(fig)
+
+
+def load_deflection(curves: dict, title: str) -> bytes:
+    """Load factor against a tip's displacement (x and y from the unloaded state), both models:
+    curves maps a model's name to (dx, dy, load factor)."""
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 2.8), layout="constrained", sharey=True)
+    styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
+    for name, (dx, dy, lam) in curves.items():
+        st = {**styles.get(name, {}), "label": name}
+        axes[0].plot(dx, lam, marker=".", ms=3, **st)
+        axes[1].plot(dy, lam, marker=".", ms=3, **st)
+    axes[0].set(xlabel="tip displacement x (m)", ylabel="load factor", title=f"{title}: x")
+    axes[1].set(xlabel="tip displacement y (m)", title=f"{title}: y")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[1].legend(loc="best", fontsize=8)
     return _png(fig)
 
 

@@ -42,9 +42,12 @@ def scene_html(page: ScenePage, data: Path) -> str:
     parts.append("<h2>Findings</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>' for f in findings(c)))
     parts.append("<h2>Acceptance</h2>" + _acceptance_html(c))
     parts.append("<h2>Metrics (modal model against the FE reference)</h2>" + _metrics_html(c))
-    parts.append("<h2>Time series</h2>" + _series_figures(c))
-    parts.append("<h2>Energy balance</h2>" + _energy_html(c))
-    parts.append("<h2>The beams</h2>" + _pictures_html(c, data))
+    if s.analysis.static:
+        parts.append("<h2>Load paths</h2>" + _load_paths(c) + _series_figures(c))
+    else:
+        parts.append("<h2>Time series</h2>" + _series_figures(c))
+        parts.append("<h2>Energy balance</h2>" + _energy_html(c))
+        parts.append("<h2>The beams</h2>" + _pictures_html(c, data))
     parts.append("<h2>Runs</h2>" + _runs_html(c, page.outcomes))
     parts.append(f"<h2>Scene file</h2><pre>{html.esc(s.text)}</pre>")
     return html.page(s.title, "\n".join(parts))
@@ -52,11 +55,14 @@ def scene_html(page: ScenePage, data: Path) -> str:
 
 def _status(c: compare.Comparison) -> str:
     out = []
+    static = c.scene.analysis.static
     for name, r in (("modal", c.modal), ("fem", c.fem)):
+        reached = (f"step fraction {r.t[-1]:.4g} (load factor {r.series['load_factor'][-1]:.6g})" if static
+                   else f"t = {r.t[-1]:.4g} s")
         if r.status == "ok":
-            out.append(f'<span class="pass">{MODEL_TITLES[name]}: ran to t = {r.t[-1]:.4g} s</span>')
+            out.append(f'<span class="pass">{MODEL_TITLES[name]}: reached {reached}</span>')
         else:
-            out.append(f'<span class="fail">{MODEL_TITLES[name]}: stopped at t = {r.t_fail:.6g} s '
+            out.append(f'<span class="fail">{MODEL_TITLES[name]}: stopped at {reached} '
                        f"({html.esc(r.status)}); what it computed is compared</span>")
     return "<p>" + " · ".join(out) + f"</p><p>Common grid: {html.esc(c.grid)}.</p>"
 
@@ -131,8 +137,22 @@ def _metrics_html(c: compare.Comparison) -> str:
     return html.table(["quantity"] + [h for _, h in METRIC_HEADERS], rows) + note
 
 
+def _load_paths(c: compare.Comparison) -> str:
+    """Each beam's tip displacement against the load factor, both models on the same axes."""
+    out = []
+    for i in range(1, len(c.scene.beams) + 1):
+        curves = {}
+        for m, r in (("fem", c.fem), ("modal", c.modal)):
+            dx, dy = (r.series[f"{q}_tip_{i}"] - r.series[f"{q}_tip_{i}"][0] for q in ("x", "y"))
+            curves[MODEL_TITLES[m]] = (dx, dy, r.series["load_factor"])
+        name = c.scene.beams[i - 1].name
+        out.append(html.image(figures.load_deflection(curves, f"tip of {name}"), f"load-deflection, {name}"))
+    return "".join(out)
+
+
 def _series_figures(c: compare.Comparison) -> str:
     n = len(c.scene.beams)
+    axis = "step fraction (load factor)" if c.scene.analysis.static else "t (s)"
     out = []
     for col in c.columns:
         title, unit = figures.label(col, n)
@@ -140,11 +160,12 @@ def _series_figures(c: compare.Comparison) -> str:
             out.append(f"<p>{html.esc(title)}: zero throughout in both models (the section stays elastic).</p>")
             continue
         out.append(html.image(figures.overlay(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col],
-                                              title, unit), f"{col}: modal and FE"))
+                                              title, unit, xlabel=axis), f"{col}: modal and FE"))
         t, x_ref, x_mod, _ = metrics.on_common_grid(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col])
         peak = float(np.max(np.abs(x_ref))) if len(x_ref) else 0.0
-        out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak), f"{col}: discrepancy"))
-    if n > 1:
+        out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak, xlabel=axis),
+                              f"{col}: discrepancy"))
+    if n > 1 and not c.scene.analysis.static:
         title, unit = figures.label(f"alpha_{n}", n)
         out.append(html.image(figures.overlay(
             c.fem.t, compare.outer_angular_acceleration(c.fem), c.modal.t, compare.outer_angular_acceleration(c.modal),
@@ -181,9 +202,13 @@ def _runs_html(c: compare.Comparison, outcomes: dict) -> str:
     rows = []
     for m, r in (("fem", c.fem), ("modal", c.modal)):
         st = r.stats
-        counts = (f"{st.get('steps')} steps, {st.get('newton_iterations')} Newton iterations"
-                  if m == "fem" else f"{st.get('steps')} steps, {st.get('rejected_steps')} rejected, "
-                                     f"{st.get('rhs_evaluations')} right-hand sides")
+        if c.scene.analysis.static:
+            counts = f"{st.get('steps')} load steps" + (f", {st['newton_iterations']} Newton iterations"
+                                                        if "newton_iterations" in st else "")
+        else:
+            counts = (f"{st.get('steps')} steps, {st.get('newton_iterations')} Newton iterations"
+                      if m == "fem" else f"{st.get('steps')} steps, {st.get('rejected_steps')} rejected, "
+                                         f"{st.get('rhs_evaluations')} right-hand sides")
         rows.append([MODEL_TITLES[m], r.status, st.get("wall_time"), st.get("wall_per_simulated_second"), counts,
                      r.attrs.get("version", "?")])
     out = [html.table(["model", "status", "wall time (s)", "wall s per simulated s", "counts", "version"], rows,
@@ -253,8 +278,9 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
                     key=lambda r: r["max_rel"], default=None)
         verdict = ("no thresholds" if not p.scene.acceptance
                    else "thresholds met" if c.passed else f"{len(c.failures)} thresholds exceeded")
+        energy = c.energy["modal"].relative if "modal" in c.energy else None
         rows.append([f'{p.scene.title}', verdict, worst["quantity"] if worst else None,
-                     worst["max_rel"] if worst else None, c.energy["modal"].relative, html.link(p.file, p.file)])
+                     worst["max_rel"] if worst else None, energy, html.link(p.file, p.file)])
         classes.append("" if not p.scene.acceptance else "pass" if c.passed else "fail")
     table = html.table(["scene", "acceptance", "worst quantity", "its max |err| / peak",
                         "modal energy residual (rel.)", "page"], rows, classes, text_columns=3)

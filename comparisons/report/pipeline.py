@@ -11,7 +11,12 @@ reports/
 """
 from __future__ import annotations
 
+import os
+import shutil
+import sys
+import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..metrics import compare
@@ -31,15 +36,62 @@ def result_path(data: Path, scene: Scene, model: str) -> Path:
 PAGE_COST = 8.0          # a page's figures and pictures, in the units of parallel.cost
 
 
-def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False) -> Path:
-    """Run, compare and write; returns the index page. Scenes are all validated before any run.
+class ReportError(ValueError):
+    """The report folder cannot be written; the message names it and the fix."""
 
-    A scene's page is built by the same workers as soon as its two runs are in, while the
-    longer runs go on."""
+
+@dataclass
+class Report:
+    index: Path
+    failed: list[str]           # titles of the scenes whose runs, comparison or page failed
+
+
+def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False) -> Report:
+    """Run, compare and write; returns the index page and the scenes that failed. Scenes are all
+    validated before any run.
+
+    Everything is made in a fresh folder beside ``out_dir``, which replaces the old report only
+    once every page is written: a report never mixes new pages with stale ones. A scene whose
+    runs or page fail shows as failed, with the reason, on the index and on its page. If the
+    build itself stops (an interrupt), the old report stays as it was and what was made so far
+    is kept in the fresh folder, whose name is printed."""
     t0 = time.perf_counter()
     scenes = [load_scene(p) for p in scene_paths]
-    out, data = Path(out_dir), Path(out_dir) / "data"
-    out.mkdir(parents=True, exist_ok=True)
+    final = Path(out_dir)
+    if final.exists() and not final.is_dir():
+        raise ReportError(f"{final}: is a file; give a folder for the report (--out)")
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".partial", dir=final.parent))
+    except OSError as e:
+        raise ReportError(f"{final}: cannot be written ({e.strerror}); choose another folder (--out)") from None
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(staging, 0o777 & ~umask)          # as a folder made by mkdir, not mkdtemp's private one
+    try:
+        pages = _build_into(staging, scenes, jobs, progress, force, t0)
+    except BaseException:
+        print(f"beamval report: stopped; {final} is as it was, and what was made so far is in {staging}",
+              file=sys.stderr)
+        raise
+    _replace_folder(final, staging)
+    return Report(final / "index.html", [p.scene.title for p in pages if p.comparison is None])
+
+
+def _replace_folder(final: Path, fresh: Path):
+    """fresh takes final's place; the old folder is removed only after the swap."""
+    if not final.exists():
+        os.rename(fresh, final)
+        return
+    old = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".old", dir=final.parent))
+    os.rmdir(old)
+    os.rename(final, old)
+    os.rename(fresh, final)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _build_into(out: Path, scenes, jobs, progress, force, t0):
+    data = out / "data"
     tasks, durations, costs = [], [], []
     for s in scenes:
         for m in MODELS:
@@ -56,12 +108,17 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
             return write_scene_page, (outcome.task.scene_path, str(out), runs, force), PAGE_COST
         return None
 
-    run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
+    _, written = run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
+    page_problems = dict(written)
     pages = [_scene_summary(s, data, done[str(s.path)], force, warn=True) for s in scenes]
+    for i, p in enumerate(pages):
+        if page_problems.get(p.file):
+            pages[i] = ScenePage(p.scene, p.file, None, p.outcomes, page_problems[p.file])
+        if not (out / p.file).exists():         # a page's worker that died: its page says so
+            (out / p.file).write_text(scene_html(pages[i], data))
     claims = paper_claims([p for p in pages if p.comparison is not None])
-    index = out / "index.html"
-    index.write_text(index_html(pages, claims, time.perf_counter() - t0))
-    return index
+    (out / "index.html").write_text(index_html(pages, claims, time.perf_counter() - t0))
+    return pages
 
 
 def _problem(outcomes: dict) -> str:
@@ -69,18 +126,28 @@ def _problem(outcomes: dict) -> str:
 
 
 def _scene_summary(scene: Scene, data: Path, outcomes: dict, force: bool = False, warn: bool = False) -> ScenePage:
-    """The comparison again, in this process (cheap: metrics only), for the index and the claims."""
+    """The comparison again, in this process (cheap: metrics only), for the index and the claims;
+    a comparison that cannot be made (results refused, a metric's error) is the page's problem."""
     problem = _problem(outcomes)
     cmp = None
     if not problem:
-        cmp = compare.compare_results(scene, *read_pair(scene, result_path(data, scene, "modal"),
-                                                        result_path(data, scene, "fem"), force, warn))
+        try:
+            cmp = compare.compare_results(scene, *read_pair(scene, result_path(data, scene, "modal"),
+                                                            result_path(data, scene, "fem"), force, warn))
+        except Exception as e:                  # shown as this scene's failure, never lost in a traceback
+            problem = f"the comparison failed: {type(e).__name__}: {e}"
     return ScenePage(scene, f"{scene.name}.html", cmp, outcomes, problem)
 
 
-def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool = False) -> str:
-    """One scene's page from its result files (runs in a worker process)."""
+def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool = False) -> tuple[str, str]:
+    """One scene's page from its result files (runs in a worker process); a page that cannot be
+    made is replaced by one that says why. Returns (its file, the problem or "")."""
     scene, out = load_scene(scene_path), Path(out_dir)
     page = _scene_summary(scene, out / "data", outcomes, force)      # its warnings are printed by build
-    (out / page.file).write_text(scene_html(page, out / "data"))
-    return page.file
+    try:
+        text = scene_html(page, out / "data")
+    except Exception as e:
+        page = ScenePage(scene, page.file, None, outcomes, f"the page could not be made: {type(e).__name__}: {e}")
+        text = scene_html(page, out / "data")
+    (out / page.file).write_text(text)
+    return page.file, page.problem if page.comparison is None else ""
