@@ -15,6 +15,28 @@ LOAD_FACTOR = "load_factor"                             # a static result's load
 MIDSPAN = 0.5
 ENERGIES = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total")
 
+# how a column behaves, for the metrics that apply to it: a vibration (its frequency and decay), a
+# plastic strain (when it grows), a position or anything else (amplitude metrics only)
+OSCILLATING_PREFIXES = ("theta_", "omega_", "w_mid_", "M_mid_", "w_at_", "M_at_")
+PLASTIC_PREFIXES = ("eps_p_",)
+
+
+def kind(column: str) -> str:
+    """"oscillating", "plastic", "energy" or "other" for a result column."""
+    if column.startswith(OSCILLATING_PREFIXES):
+        return "oscillating"
+    if column.startswith(PLASTIC_PREFIXES):
+        return "plastic"
+    if column in ENERGIES or column.startswith("E_"):
+        return "energy"
+    return "other"
+
+
+def is_per_beam(column: str) -> bool:
+    """A column of MODEL.md section 4, a probe or a tip position: a beam's, not an energy or the load factor."""
+    return kind(column) != "energy" and column != LOAD_FACTOR
+
+
 # the metrics of one compared column (metrics.compare_series fills a row of these)
 ROW_KEYS = ("quantity", "grid", "max_abs", "max_rel", "rms_abs", "rms_rel",
             "mean_ref", "mean_model", "mean_error",

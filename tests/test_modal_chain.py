@@ -30,6 +30,13 @@ def test_stiff_double_pendulum_follows_the_rigid_one():
     np.testing.assert_allclose(res.series["theta_1"], a, atol=2e-4)
     np.testing.assert_allclose(res.series["theta_2"], b, atol=2e-4)
     np.testing.assert_allclose(res.series["omega_2"], db, atol=2e-3)
+    # the tips: the inner one at l (cos a, sin a), the outer one a further l (cos b, sin b) on
+    s = res.series
+    l = beam.length
+    np.testing.assert_allclose(s["x_tip_1"], l * np.cos(a), atol=2e-4 * l)
+    np.testing.assert_allclose(s["y_tip_1"], l * np.sin(a), atol=2e-4 * l)
+    np.testing.assert_allclose(s["x_tip_2"], l * (np.cos(a) + np.cos(b)), atol=4e-4 * l)
+    np.testing.assert_allclose(s["y_tip_2"], l * (np.sin(a) + np.sin(b)), atol=4e-4 * l)
 
 
 def test_inner_beam_yields_more_than_the_outer_one():

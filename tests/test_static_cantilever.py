@@ -142,3 +142,7 @@ def test_the_shipped_static_scene_runs_in_both_models_and_compares(tmp_path, cap
     assert main(["compare", str(scene), "--modal-result", str(paths["modal"]),
                  "--fem-result", str(paths["fem"])]) == 0
     assert "y_tip_1" in capsys.readouterr().out
+    csv = tmp_path / "fem.csv"
+    assert main(["export", str(paths["fem"]), "--csv", str(csv)]) == 0
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[:4] == ["step_fraction", "theta_1", "omega_1", "w_mid_1"] and "load_factor" in header

@@ -23,6 +23,7 @@ import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
 from ..quantities import ENERGY_METRICS, ENERGY_QUANTITY, METRIC_KEYS, ROW_KEYS, split_acceptance_key
+from ..quantities import kind as column_kind
 
 # Two time grids are "the same" when every sample agrees to this fraction of the span:
 # the models write t = i * dt, so equal grids agree to rounding, far below this.
@@ -34,8 +35,6 @@ UNIFORM_GRID_TOLERANCE = 1e-6
 # samples of the Hann main lobe close enough together that the log-parabola is accurate.
 SPECTRUM_PADDING = 8
 
-OSCILLATING_PREFIXES = ("theta_", "omega_", "w_mid_", "M_mid_", "w_at_", "M_at_")
-PLASTIC_PREFIXES = ("eps_p_",)
 
 
 
@@ -440,14 +439,6 @@ def energy_balance_residual(t, series: dict, include_numerical: bool = True) -> 
 
 # ----------------------------------------------------------------------------- tables
 
-def _kind(quantity: str) -> str:
-    if quantity.startswith(OSCILLATING_PREFIXES):
-        return "oscillating"
-    if quantity.startswith(PLASTIC_PREFIXES):
-        return "plastic"
-    return "other"
-
-
 def _difference(model_value, ref_value):
     return model_value - ref_value if model_value is not None and ref_value is not None else None
 
@@ -483,7 +474,7 @@ def compare_series(t_ref, ref: dict, t_model, model: dict, columns, *,
         row = {key: None for key in ROW_KEYS}
         row["quantity"] = name
         row["notes"] = []
-        kind = "other" if curves else _kind(name)
+        kind = "other" if curves else column_kind(name)
         applicable = ["max_abs", "max_rel", "rms_abs", "rms_rel", "mean_ref", "mean_model", "mean_error"]
         if kind == "oscillating":
             applicable += ["decay_ref", "decay_model", "freq_ref_hz", "freq_model_hz", "freq_diff_hz"]

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..quantities import is_per_beam
 from ..scenes.reader import PAPER_SCENES, load_scene
 from ..scenes.to_modal import run_modal
 
@@ -22,7 +23,6 @@ from ..scenes.to_modal import run_modal
 CHEAPEST_MODAL = {"axial": "quasi-static", "rtol": 1e-6, "atol": 1e-9, "velocity_atol": "mode-frequency"}
 # RK4 is cheaper where dynamic axial modes hold the step at the stability limit, DOPRI5 where accuracy does
 MODAL_INTEGRATORS = ("dopri5", "rk4")
-COMPARED_PREFIXES = ("theta_", "omega_", "w_", "M_", "eps_p_")
 
 
 
@@ -31,7 +31,7 @@ def largest_relative_error(result, reference) -> tuple[float, str]:
     """max |x - x_ref| / max |x_ref| over the compared columns, and the column where it is largest."""
     worst, where = 0.0, ""
     for name, ref in reference.series.items():
-        if not name.startswith(COMPARED_PREFIXES):
+        if not is_per_beam(name):
             continue
         peak = np.abs(ref).max()
         if peak == 0.0:

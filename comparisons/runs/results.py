@@ -31,6 +31,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..quantities import ENERGIES, SECTION4, TIP
 from . import snapshots as snapshot_layout
 
 FORMAT = "beamval-result"
@@ -213,7 +214,7 @@ class Result:
         return list(self.series)
 
     def __getitem__(self, name) -> np.ndarray:
-        return self.t if name == "t" else self.series[name]
+        return self.t if name in ("t", STATIC_ABSCISSA) else self.series[name]
 
     @property
     def scene_sha256(self) -> str:
@@ -311,17 +312,18 @@ def _read(f: h5py.File, path: Path) -> Result:
         snapshots=snapshot_layout.read(f["snapshots"]) if "snapshots" in f else None)
 
 
-SECTION4_ORDER = ("theta", "omega", "w_mid", "M_mid", "eps_p_bot", "eps_p_top")
-ENERGY_ORDER = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_numerical", "E_total")
+STATIC_ABSCISSA = "step_fraction"     # a static result's /t: the fraction of the load (or prescribed value)
 
 
 def export_columns(result: Result) -> list[str]:
-    """The MODEL.md section 4 columns in their documented order, then any extra columns."""
+    """The MODEL.md section 4 columns and the tip positions in their documented order, then the
+    energies, then any extra columns (probes, the load factor)."""
     n = 1
     while f"theta_{n + 1}" in result.series:
         n += 1
-    cols = ["t"] + [f"{q}_{i}" for i in range(1, n + 1) for q in SECTION4_ORDER if f"{q}_{i}" in result.series]
-    cols += [e for e in ENERGY_ORDER if e in result.series]
+    abscissa = STATIC_ABSCISSA if result.analysis == "static" else "t"
+    cols = [abscissa] + [f"{q}_{i}" for i in range(1, n + 1) for q in SECTION4 + TIP if f"{q}_{i}" in result.series]
+    cols += [e for e in ENERGIES if e in result.series]
     return cols + [c for c in result.series if c not in cols]
 
 
