@@ -108,9 +108,9 @@ def _compare(args) -> int:
 
 def _report(args) -> int:
     from .report import pipeline as report
-    from .scenes.reader import PAPER_SCENES
+    from .scenes.reader import bundled_scenes
 
-    paths = args.scenes or list(PAPER_SCENES)
+    paths = args.scenes or list(bundled_scenes())
     try:
         made = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
     except report.ReportError as e:
@@ -190,9 +190,9 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--force", action="store_true", help="compare results that do not match the scene (another "
                                                          "or edited scene, swapped models, a shorter run), with warnings")
     c.set_defaults(func=_compare)
-    rp = sub.add_parser("report", help="run both models on scenes (default: the paper's four) and write the "
+    rp = sub.add_parser("report", help="run both models on scenes (default: every bundled scene) and write the "
                                        "HTML validation report")
-    rp.add_argument("scenes", nargs="*", help="scene TOML files or bundled scene names (default: the paper's four)")
+    rp.add_argument("scenes", nargs="*", help="scene TOML files or bundled scene names (default: every bundled scene)")
     rp.add_argument("--out", default="reports", help="report folder (default reports)")
     rp.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     rp.add_argument("--quiet", action="store_true", help="no progress bar")
