@@ -1,0 +1,58 @@
+"""The dependency direction: the two models import nothing of each other or of the harness, and
+the harness's modules import each other without a cycle (module-level imports, read from the source)."""
+import ast
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def module_imports(package: str) -> dict[str, set[str]]:
+    """For every module of a package, the modules it imports at module level (absolute names)."""
+    graph = {}
+    for path in (ROOT / package).rglob("*.py"):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        here = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        deps = set()
+        for node in ast.parse(path.read_text()).body:
+            if isinstance(node, ast.Import):
+                deps |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = here.split(".")[:len(here.split(".")) - node.level + 1]
+                    target = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    target = node.module
+                deps.add(target)
+                deps |= {f"{target}.{a.name}" for a in node.names}
+        graph[name] = deps
+    return graph
+
+
+def test_the_models_know_nothing_of_each_other_or_of_the_harness():
+    for package, foreign in (("modal_model", ("fem_reference", "comparisons")),
+                             ("fem_reference", ("modal_model", "comparisons"))):
+        for module, deps in module_imports(package).items():
+            bad = sorted(d for d in deps if d.split(".")[0] in foreign)
+            assert not bad, f"{module} imports {bad}"
+
+
+def test_the_harness_imports_without_a_cycle():
+    graph = module_imports("comparisons")
+    graph = {m: {d for d in deps if d in graph and d != m} for m, deps in graph.items()}
+    done, path = set(), []
+
+    def visit(m):
+        if m in path:
+            raise AssertionError("import cycle: " + " -> ".join(path[path.index(m):] + [m]))
+        if m in done:
+            return
+        path.append(m)
+        for d in sorted(graph[m]):
+            visit(d)
+        path.pop()
+        done.add(m)
+
+    for m in sorted(graph):
+        visit(m)
+    assert len(done) >= 20
