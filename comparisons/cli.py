@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 from pathlib import Path
 
@@ -211,6 +212,10 @@ def main(argv=None) -> int:
     except (SceneError, OptionError, results.ResultError) as e:
         print(f"beamval: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as e:             # SIGINT, or SIGTERM where runs go to worker processes
+        signum = getattr(e, "signum", signal.SIGINT)
+        print(f"beamval: stopped by {signal.Signals(signum).name}", file=sys.stderr)
+        return 128 + signum
 
 
 if __name__ == "__main__":

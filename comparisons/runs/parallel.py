@@ -8,13 +8,34 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import signal
+import threading
 import time
 import traceback
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from tqdm import tqdm
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main process like an interrupt, so that the same path stops the workers."""
+    signum = signal.SIGTERM
+
+
+@contextmanager
+def _terminate_as_interrupt():
+    def stop(signum, frame):
+        raise Terminated()
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, stop) if main else None
+    try:
+        yield
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, previous)
+
 
 SECONDS_PER_SIMULATED_SECOND = 1.5     # one elastic beam: modal with the scenes' options, FE at 20 elements
 
@@ -131,52 +152,63 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
         bar.close()
         return outcomes, extras
     ctx = mp.get_context("spawn")          # a fresh interpreter: no inherited numba or BLAS threads
-    with ctx.Manager() as manager:
+    with _terminate_as_interrupt(), ctx.Manager() as manager:
         queue = manager.Queue()
         with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            models = sorted({t.model for t in tasks}, key=lambda m: -COMPILE_COST.get(m, 0.0))
-            compiles = {pool.submit(_compile, sorted({t.scene_path for t in tasks if t.model == m}), m): m
-                        for m in models}
-            futures = {}
-            followers = {}
-            bar.set_postfix_str("compiling the models' kernels (cached after the first run)")
-            reached = {}                           # task -> estimated work done
-            limit = dict(zip(tasks, durations))
-            pending = set(compiles)
-            while pending:
-                while not queue.empty():
-                    task, t = queue.get_nowait()
-                    reached[task] = min(t, limit[task]) * weight[task]
-                for f in [f for f in pending if f.done()]:
-                    pending.discard(f)
-                    if f in compiles:
-                        f.result()                 # a compile that fails is a bug: let it show
-                        bar.set_postfix_str(f"{compiles[f]} kernels ready", refresh=False)
-                        for i in order:
-                            if tasks[i].model == compiles[f]:
-                                g = pool.submit(_run, tasks[i], queue)
-                                futures[g] = i
-                                pending.add(g)
-                        continue
-                    if f in followers:
-                        extras.append(f.result())
-                        reached[f] = followers[f]
-                        continue
-                    i = futures[f]
-                    outcomes[i] = f.result()
-                    reached[tasks[i]] = costs[i]
-                    finished = sum(o is not None for o in outcomes)
-                    bar.set_postfix_str(f"{finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
-                                        refresh=False)
-                    follow = after(outcomes[i]) if after else None
-                    if follow:
-                        fn, args, c = follow
-                        g = pool.submit(fn, *args)
-                        followers[g] = c
-                        pending.add(g)
-                        bar.total += c
-                bar.n = sum(reached.values())
-                bar.refresh()
-                time.sleep(0.25)
+            try:
+                _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, outcomes, extras)
+            except BaseException:
+                # the pool would let its workers finish their runs first: what stops the command stops them
+                for child in mp.active_children():
+                    child.terminate()
+                raise
     bar.close()
     return outcomes, extras
+
+
+def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, outcomes, extras):
+    """Compile each model in one worker, then start its runs, and their follow-ups as they finish."""
+    models = sorted({t.model for t in tasks}, key=lambda m: -COMPILE_COST.get(m, 0.0))
+    compiles = {pool.submit(_compile, sorted({t.scene_path for t in tasks if t.model == m}), m): m
+                for m in models}
+    futures = {}
+    followers = {}
+    bar.set_postfix_str("compiling the models' kernels (cached after the first run)")
+    reached = {}                           # task -> estimated work done
+    limit = dict(zip(tasks, durations))
+    pending = set(compiles)
+    while pending:
+        while not queue.empty():
+            task, t = queue.get_nowait()
+            reached[task] = min(t, limit[task]) * weight[task]
+        for f in [f for f in pending if f.done()]:
+            pending.discard(f)
+            if f in compiles:
+                f.result()                 # a compile that fails is a bug: let it show
+                bar.set_postfix_str(f"{compiles[f]} kernels ready", refresh=False)
+                for i in order:
+                    if tasks[i].model == compiles[f]:
+                        g = pool.submit(_run, tasks[i], queue)
+                        futures[g] = i
+                        pending.add(g)
+                continue
+            if f in followers:
+                extras.append(f.result())
+                reached[f] = followers[f]
+                continue
+            i = futures[f]
+            outcomes[i] = f.result()
+            reached[tasks[i]] = costs[i]
+            finished = sum(o is not None for o in outcomes)
+            bar.set_postfix_str(f"{finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
+                                refresh=False)
+            follow = after(outcomes[i]) if after else None
+            if follow:
+                fn, args, c = follow
+                g = pool.submit(fn, *args)
+                followers[g] = c
+                pending.add(g)
+                bar.total += c
+        bar.n = sum(reached.values())
+        bar.refresh()
+        time.sleep(0.25)
