@@ -42,11 +42,16 @@ def _run(args) -> int:
 
 
 def _export(args) -> int:
+    from .runs.provenance import check_against_scene
+
     try:
         res = results.read_result(args.result)
+        warnings = check_against_scene(res, load_scene(args.scene), res.model, args.force) if args.scene else []
     except results.ResultError as e:
         print(f"beamval: {e}", file=sys.stderr)
         return 2
+    for w in warnings:
+        print(f"warning: {w}", file=sys.stderr)
     results.export_csv(res, args.csv)
     print(f"{args.csv}: {len(res.t)} rows, columns {', '.join(results.export_columns(res))}")
     return 0
@@ -171,8 +176,10 @@ def parser() -> argparse.ArgumentParser:
     e = sub.add_parser("export", help="write a result file's time series as CSV (MODEL.md section 4 columns)")
     e.add_argument("result")
     e.add_argument("--csv", required=True)
-    e.add_argument("--force", action="store_true", help="no effect: export checks only the file's own integrity "
-                                                         "(checksums, format), which is never overridden")
+    e.add_argument("--scene", help="refuse the result unless it was computed from this scene (file or bundled name) "
+                                   "and ran to its end")
+    e.add_argument("--force", action="store_true", help="export a result that does not match --scene, with a warning; "
+                                                         "the file's own integrity (checksums, format) is never overridden")
     e.set_defaults(func=_export)
     b = sub.add_parser("bench", help="wall seconds per simulated second on the paper's scenes")
     b.add_argument("--model", choices=MODELS, default="modal")

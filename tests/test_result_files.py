@@ -318,3 +318,18 @@ def test_report_pages_refuse_results_of_another_scene(tmp_path, capsys):
     page = report._scene_summary(scene, data, outcomes, force=True, warn=True)
     assert page.comparison is not None
     assert "warning: " in capsys.readouterr().err
+
+
+def test_export_checks_the_result_against_a_scene_when_given_one(tmp_path, capsys):
+    from comparisons.cli import main
+    _, scene = make_scene(tmp_path)
+    (tmp_path / "elsewhere").mkdir()
+    other_path, _ = make_scene(tmp_path / "elsewhere", density=7900.0)
+    result = tmp_path / "r.h5"
+    write(result, scene)
+    csv = tmp_path / "r.csv"
+    assert main(["export", str(result), "--csv", str(csv), "--scene", str(other_path)]) == 2
+    assert "was computed from another scene" in capsys.readouterr().err and not csv.exists()
+    assert main(["export", str(result), "--csv", str(csv), "--scene", str(other_path), "--force"]) == 0
+    assert "warning: " in capsys.readouterr().err and csv.exists()
+    assert main(["export", str(result), "--csv", str(csv), "--scene", str(scene.path)]) == 0
