@@ -333,3 +333,20 @@ def test_export_checks_the_result_against_a_scene_when_given_one(tmp_path, capsy
     assert main(["export", str(result), "--csv", str(csv), "--scene", str(other_path), "--force"]) == 0
     assert "warning: " in capsys.readouterr().err and csv.exists()
     assert main(["export", str(result), "--csv", str(csv), "--scene", str(scene.path)]) == 0
+
+
+def test_a_result_records_the_code_it_was_computed_with(tmp_path):
+    """The hash of the installed source: equal for two results of one build, and it is what the
+    source files hash to (so an edit of any model or harness file changes it)."""
+    import hashlib
+    import comparisons
+    from comparisons.runs.results import PACKAGES, code_sha256
+    _, scene = make_scene(tmp_path)
+    a, b = read_result(write(tmp_path / "a.h5", scene)), read_result(write(tmp_path / "b.h5", scene, "fem"))
+    assert a.attrs["code_sha256"] == b.attrs["code_sha256"] == code_sha256()
+    root = Path(comparisons.__file__).parent.parent
+    h = hashlib.sha256()
+    for package in PACKAGES:
+        for path in sorted((root / package).rglob("*.py")):
+            h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    assert h.hexdigest() == code_sha256()

@@ -1,8 +1,9 @@
 """Result files: one self-describing HDF5 file per run, and a small API to read them back.
 
 Layout (format version 2):
-    /            attrs: format, format_version, model, version, analysis, scene, scene_path, title,
-                 scene_sha256, duration, output_interval, status, t_fail, attrs_sha256
+    /            attrs: format, format_version, model, version, code_sha256 (the source of the models
+                 and the harness), analysis, scene, scene_path, title, scene_sha256, duration,
+                 output_interval, status, t_fail, attrs_sha256
     /scene.toml  the scene file's text, as run (UTF-8 bytes, uint8)
     /options     attrs: the model's option values (JSON in attr "json" too)
     /stats       attrs: wall_time, steps, rhs or Newton counts, ...
@@ -19,7 +20,9 @@ readers and concurrent writers only ever see a whole file.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
+import importlib
 import json
 import os
 import secrets
@@ -51,11 +54,26 @@ class ResultError(ValueError):
         return type(self), (self.path, self.message)
 
 
+PACKAGES = ("modal_model", "fem_reference", "comparisons")
+
+
 def suite_version() -> str:
     try:
         return version("beamval")
     except PackageNotFoundError:
         return "unknown"
+
+
+@functools.lru_cache(maxsize=1)
+def code_sha256() -> str:
+    """One hash of the source of both models and the harness, as installed: it tells two builds of
+    one version apart (an edit, a checkout of another commit), with or without git."""
+    h = hashlib.sha256()
+    for package in PACKAGES:
+        root = Path(importlib.import_module(package).__file__).parent
+        for path in sorted(root.rglob("*.py")):
+            h.update(str(path.relative_to(root.parent)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
 
 
 def scene_sha256(text: str) -> str:
@@ -146,6 +164,7 @@ def write_result(path, *, model: str, scene, t, series: dict, options: dict, sta
     try:
         with h5py.File(tmp, "x") as f:
             f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, model=model, version=suite_version(),
+                           code_sha256=code_sha256(),
                            analysis=analysis, scene=scene.name, scene_path=str(scene.path), title=scene.title,
                            scene_sha256=scene_sha256(scene.text), duration=float(scene.duration),
                            output_interval=float(scene.output_interval), status=status,
