@@ -45,6 +45,10 @@ class Task:
     scene_path: str
     model: str
     out: str
+    overrides: tuple = ()       # (option, value) pairs over the scene's own [modal] or [fem] options
+
+    def options(self) -> dict:
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in self.overrides}
 
 
 @dataclass
@@ -61,6 +65,21 @@ def _single_threaded_env() -> None:
         os.environ.setdefault(k, "1")
 
 
+_WARM: set[str] = set()         # the models whose kernels this worker has called
+
+
+def _warm_up(scene, model: str):
+    """A worker's first call of a model loads its kernels from the cache (a few tenths of a second):
+    paid on two samples first, so that no run's own wall time counts it."""
+    from dataclasses import replace
+
+    from .run import RUNNERS
+    if model in _WARM or scene.analysis.static:
+        return
+    RUNNERS[model](replace(scene, duration=2 * scene.output_interval, picture_times=()))
+    _WARM.add(model)
+
+
 def _run(task: Task, queue) -> Outcome:
     _single_threaded_env()
     from .run import run_scene
@@ -69,11 +88,12 @@ def _run(task: Task, queue) -> Outcome:
     t0 = time.perf_counter()
     try:
         scene = load_scene(task.scene_path)
+        _warm_up(scene, task.model)
         def report(t, t_end):
             if queue is not None:
                 queue.put((task, t))
 
-        _, res = run_scene(scene, task.model, out=task.out, progress=False, on_progress=report)
+        _, res = run_scene(scene, task.model, out=task.out, progress=False, on_progress=report, **task.options())
         t_end = float(res.t[-1]) if len(res.t) else 0.0
         return Outcome(task, res.status, t_end, time.perf_counter() - t0,
                        "" if res.status == "ok" else f"stopped at t = {res.t_fail:.6g} s: {res.status}")
@@ -101,6 +121,7 @@ def _compile(scene_paths: list[str], model: str) -> float:
     for path in scene_paths:
         scene = load_scene(path)
         RUNNERS[model](replace(scene, duration=2 * scene.output_interval, picture_times=()))
+        _WARM.add(model)
     return time.perf_counter() - t0
 
 
@@ -109,7 +130,7 @@ def cost(task: Task, scene) -> float:
     plastic = any(b.material == "elastic-plastic" for b in scene.beams)
     c = SECONDS_PER_SIMULATED_SECOND * scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
     if task.model == "fem":                 # relative to 20 elements per beam and dt = 1e-4 s
-        fem = scene.fem
+        fem = {**scene.fem, **task.options()}
         reference = fem.get("resolution") == "reference"
         c *= fem.get("elements_per_beam", 40 if reference else 20) / 20
         c *= 1e-4 / fem.get("dt", 1.25e-5 if reference else 1e-4)

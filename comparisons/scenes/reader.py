@@ -287,6 +287,20 @@ def _fem(r: _Reader, table) -> dict:
     return checked
 
 
+def checked_options(scene: Scene, model: str, overrides: dict, origin: str) -> dict:
+    """One model's options for this scene with ``overrides`` over its own [modal] or [fem] table,
+    checked by the rules the scene file's table is checked by; a SceneError names ``origin`` (say,
+    the command-line argument that asked for them) and the key."""
+    r = _Reader(origin)
+    if model == "modal":
+        return _modal(r, {**scene.modal, **overrides})
+    fem = _fem(r, {**scene.fem, **overrides})
+    _memory_check(r, round(scene.duration / scene.output_interval), scene.beams, scene.probes, fem)
+    if not scene.analysis.static:
+        _fem_steps(r, scene.output_interval, fem)
+    return fem
+
+
 def fem_options_from(values: dict) -> FEOptions:
     values = dict(values)
     resolution = values.pop("resolution", "default")

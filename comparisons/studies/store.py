@@ -1,0 +1,56 @@
+"""A content-addressed store of result files: a run is kept under a key made of the scene text, the
+model, its full options and the code, so a repeated or interrupted study computes only what is
+missing. An entry is used only if it reads back whole (checksums) and its own record of what it
+was computed from matches its key; anything else is computed again."""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict
+from pathlib import Path
+
+from ..runs.results import ResultError, code_sha256, read_result, scene_sha256
+from ..scenes.reader import Scene, fem_options_from
+from ..scenes.to_modal import modal_options
+
+DEFAULT = Path("results") / "store"
+
+
+def full_options(scene: Scene, model: str, overrides: dict) -> dict:
+    """Every option value the run will use, as JSON-ready data (the store key and the check)."""
+    if model == "modal":
+        return json.loads(json.dumps(modal_options(scene, **overrides).as_dict()))
+    return json.loads(json.dumps(asdict(fem_options_from({**scene.fem, **overrides}))))
+
+
+def key(scene: Scene, model: str, overrides: dict) -> str:
+    record = {"scene_sha256": scene_sha256(scene.text), "model": model,
+              "options": full_options(scene, model, overrides), "code_sha256": code_sha256()}
+    return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
+
+
+class Store:
+    def __init__(self, root=DEFAULT):
+        self.root = Path(root)
+
+    def path(self, scene: Scene, model: str, overrides: dict) -> Path:
+        k = key(scene, model, overrides)
+        return self.root / k[:2] / f"{k}.h5"
+
+    def usable(self, scene: Scene, model: str, overrides: dict) -> tuple[bool, str]:
+        """Whether the entry exists and can be used as is; if not, why (for the study's log)."""
+        path = self.path(scene, model, overrides)
+        if not path.exists():
+            return False, "missing"
+        try:
+            result = read_result(path)
+        except ResultError as e:
+            return False, f"damaged: {e.message}"
+        expected = full_options(scene, model, overrides)
+        if (result.scene_sha256 != scene_sha256(scene.text) or result.model != model
+                or result.attrs.get("code_sha256") != code_sha256()
+                or json.loads(json.dumps(result.options)) != expected):
+            return False, "its record does not match its key"
+        if result.status.startswith("interrupted") or result.status.endswith("by the caller"):
+            return False, f"an earlier run was cut short: {result.status}"
+        return True, "stored"            # a run that failed on its own is a deterministic answer too

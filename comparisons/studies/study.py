@@ -1,0 +1,167 @@
+"""A study: many configurations of one scene, each run once (or found in the store), each judged
+against one FE reference, with what it cost; the table ``study.csv`` and the page ``study.html``.
+
+The reference's own error is estimated from one refinement beyond it (twice the elements, half the
+step): the floor below which a point's error is not resolved. A quantity whose floor is itself
+large does not converge under refinement (the perfectly plastic hinge of a double pendulum): its
+errors are reported as unresolved, not as findings.
+"""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..metrics.compare import compare_results
+from ..runs.parallel import Task, cost, run_tasks
+from ..runs.results import read_result
+from ..scenes.reader import Scene, fem_options_from
+from .design import Point
+from .store import Store
+
+METRICS = ("max_rel", "rms_rel")
+PARETO_METRIC = "rms_rel"
+UNRESOLVED_FLOOR = 0.1          # a reference that moves this much under refinement resolves nothing finer
+TARGETS = (0.01, 0.05, 0.10)
+
+
+@dataclass
+class Study:
+    scene: Scene
+    reference: Point | None                 # None: a reference result file was given
+    rows: list[dict]                        # one per point, the columns of study.csv
+    quantities: list[str]
+    floor: dict = field(default_factory=dict)          # quantity -> the reference's own rms_rel error
+    reference_wall_s: float = math.nan
+    failures: list[str] = field(default_factory=list)
+
+    @property
+    def unresolved(self) -> list[str]:
+        return [q for q in self.quantities if self.floor.get(q, 0.0) > UNRESOLVED_FLOOR]
+
+    def cheapest(self, quantity: str, metric: str, limit: float, model: str | None = None) -> dict | None:
+        """The cheapest point whose error on quantity.metric is at most limit."""
+        ok = [r for r in self.rows if (model is None or r["model"] == model)
+              and _finite(r.get(f"{quantity}.{metric}")) and r[f"{quantity}.{metric}"] <= limit]
+        return min(ok, key=lambda r: r["wall_s"], default=None)
+
+
+def _finite(x) -> bool:
+    return x is not None and isinstance(x, float) and math.isfinite(x)
+
+
+def resolution(name: str, refinements: int = 0) -> Point:
+    """The FE point at a named resolution ("reference" or "default", as in [fem] resolution),
+    refined ``refinements`` times by twice the elements and half the step."""
+    o = fem_options_from({"resolution": name})
+    k = 2 ** refinements
+    return Point("fem", (("dt", o.dt / k), ("elements_per_beam", o.elements_per_beam * k)))
+
+
+def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, reference_resolution="reference",
+              jobs: int = 2, store: Store | None = Store(), progress: bool = True) -> Study:
+    out = Path(out_dir)
+    runs_dir = out / "runs"
+    reference = None if reference_file else resolution(reference_resolution)
+    floor_point = None if reference_file else resolution(reference_resolution, refinements=1)
+    wanted = list(dict.fromkeys(points + [p for p in (reference, floor_point) if p is not None]))
+
+    def place(p: Point) -> Path:
+        if store is not None:
+            return store.path(scene, p.model, p.options)
+        return runs_dir / f"{abs(hash(p)) % 10**12:012d}.{p.model}.h5"
+
+    todo = [p for p in wanted if store is None or not store.usable(scene, p.model, p.options)[0]]
+    tasks = [Task(str(scene.path), p.model, str(place(p)), p.overrides) for p in todo]
+    outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
+                            jobs=min(jobs, max(len(tasks), 1)), progress=progress) if tasks else ([], [])
+    failures = [f"{p.label}: {o.message}" for p, o in zip(todo, outcomes) if o.status.startswith("error")]
+    broken = {p for p, o in zip(todo, outcomes) if o.status.startswith("error")}
+    ref = read_result(reference_file) if reference_file else read_result(place(reference))
+    study = Study(scene, reference, [], [], failures=failures, reference_wall_s=float(ref.stats.get("wall_time", math.nan)))
+    if floor_point is not None and floor_point not in broken:
+        fine = read_result(place(floor_point))
+        floor_rows = compare_results(scene, ref, fine).rows
+        study.floor = {r["quantity"]: r[PARETO_METRIC] for r in floor_rows}
+    for p in points:
+        if p in broken:
+            continue
+        res = read_result(place(p))
+        cmp = compare_results(scene, res, ref)
+        if not study.quantities:
+            study.quantities = [r["quantity"] for r in cmp.rows]
+        row = {"model": p.model, **{k: v for k, v in p.overrides}, "label": p.label, "status": res.status,
+               "wall_s": float(res.stats.get("wall_time", math.nan)), "steps": res.stats.get("steps"),
+               "rhs_evaluations": res.stats.get("rhs_evaluations"),
+               "newton_iterations": res.stats.get("newton_iterations")}
+        for r in cmp.rows:
+            for m in METRICS:
+                row[f"{r['quantity']}.{m}"] = r[m]
+        study.rows.append(row)
+    mark_pareto(study)
+    return study
+
+
+def mark_pareto(study: Study):
+    """pareto.<quantity>: no other point is both cheaper and at least as accurate on it (rms_rel);
+    pareto: on any quantity."""
+    for q in study.quantities:
+        col = f"{q}.{PARETO_METRIC}"
+        for r in study.rows:
+            e, w = r.get(col), r["wall_s"]
+            r[f"pareto.{q}"] = _finite(e) and not any(
+                o is not r and _finite(o.get(col)) and o["wall_s"] <= w and o[col] <= e
+                and (o["wall_s"] < w or o[col] < e) for o in study.rows)
+    for r in study.rows:
+        r["pareto"] = any(r[f"pareto.{q}"] for q in study.quantities)
+
+
+def columns(study: Study) -> list[str]:
+    swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "wall_s", "steps",
+                                                        "rhs_evaluations", "newton_iterations", "pareto"}
+                   - {f"{q}.{m}" for q in study.quantities for m in METRICS} - {f"pareto.{q}" for q in study.quantities})
+    return (["model"] + swept + ["status", "wall_s", "steps", "rhs_evaluations", "newton_iterations"]
+            + [f"{q}.{m}" for q in study.quantities for m in METRICS] + ["pareto"]
+            + [f"pareto.{q}" for q in study.quantities])
+
+
+def write_csv(study: Study, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    cols = columns(study)
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, cols, extrasaction="ignore")
+        w.writeheader()
+        for r in study.rows:
+            w.writerow({c: _cell(r.get(c)) for c in cols})
+    return path
+
+
+def _cell(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, tuple):
+        return "[" + ", ".join(map(str, v)) + "]"
+    if v is None:
+        return ""
+    return repr(v) if isinstance(v, float) else v
+
+
+def read_csv(path) -> list[dict]:
+    """study.csv back as rows of numbers, booleans and strings."""
+    def value(text):
+        if text == "":
+            return None
+        if text in ("true", "false"):
+            return text == "true"
+        try:
+            return int(text)
+        except ValueError:
+            pass
+        try:
+            return float(text)
+        except ValueError:
+            return text
+    with Path(path).open() as f:
+        return [{k: value(v) for k, v in r.items()} for r in csv.DictReader(f)]
