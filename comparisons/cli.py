@@ -152,6 +152,57 @@ def at_least_one(text: str) -> int:
     return value
 
 
+def _study(args) -> int:
+    from .scenes.reader import FEM_RESOLUTIONS
+    from .studies import answer, design
+    from .studies.store import Store
+    from .studies.study import run_study, write_outputs
+
+    presets = {"modes": design.modes_preset, "fem": design.fem_preset}
+    if len(args.what) == 2 and args.what[0] in presets:
+        preset, scene_arg = args.what
+    elif len(args.what) == 1:
+        preset, scene_arg = None, args.what[0]
+    else:
+        print("beamval study: give SCENE, or a preset and SCENE: modes SCENE | fem SCENE", file=sys.stderr)
+        return 2
+    if args.reference_resolution not in FEM_RESOLUTIONS:
+        print(f"beamval study: --reference-resolution {args.reference_resolution!r}: choose one of "
+              f"{', '.join(FEM_RESOLUTIONS)}", file=sys.stderr)
+        return 2
+    scene = load_scene(scene_arg)
+    target = answer.parse_target(args.target) if args.target else None
+    points = (presets[preset](scene) if preset else []) + design.sweep_points(scene, args.sweep)
+    if not points:
+        print("beamval study: nothing to run: give --sweep KEY=V1,V2,... or a preset (modes, fem)", file=sys.stderr)
+        return 2
+    out = Path(args.out or Path("results") / f"study-{scene.name}")
+    store = None if args.no_store else Store(args.store)
+    study = run_study(scene, list(dict.fromkeys(points)), out, reference_file=args.reference,
+                      reference_resolution=args.reference_resolution, jobs=args.jobs, store=store,
+                      progress=not args.quiet, scheduler=args.scheduler)
+    csv_path, html_path = write_outputs(study, out)
+    print(f"{len(study.rows)} points: {csv_path}, {html_path}")
+    for f in study.failures:
+        print(f"beamval study: a point failed: {f}", file=sys.stderr)
+    if target:
+        quantity, metric, limit = target
+        best = study.cheapest(quantity, metric, limit)
+        if best is None:
+            print(f"no swept configuration reaches {quantity}.{metric} <= {limit:g}")
+            return 1
+        print(f"cheapest configuration with {quantity}.{metric} <= {limit:g}: {best['label']} "
+              f"({best[f'{quantity}.{metric}']:.3g}, {best['wall_s']:.3g} s)")
+        if args.write_scene:
+            point = next(p for p in points if p.label == best["label"])
+            Path(args.write_scene).write_text(answer.scene_with(scene, point))
+            print(f"written {args.write_scene}")
+    elif args.write_scene:
+        print("beamval study: --write-scene needs --target", file=sys.stderr)
+        return 2
+    return 0
+
+
 def _scenes(args) -> int:
     from .scenes.reader import bundled_scenes
     scenes = {name: load_scene(path) for name, path in bundled_scenes().items()}
@@ -207,6 +258,29 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
                                                           "with warnings")
     rp.set_defaults(func=_report)
+    st = sub.add_parser("study", help="what accuracy costs: sweep options (or a preset: modes, fem), judge every "
+                                      "point against the FE reference, write study.csv and study.html")
+    st.add_argument("what", nargs="+", metavar="[PRESET] SCENE", help="a scene file or bundled name, after an "
+                                                                      "optional preset: modes | fem")
+    st.add_argument("--sweep", action="append", default=[], metavar="KEY=V1,V2,...",
+                    help="a scene option path and TOML values, e.g. modal.grid=[20,10],[40,20]; several form "
+                         "their product")
+    ref = st.add_mutually_exclusive_group()
+    ref.add_argument("--reference", metavar="FILE", help="an FE result file to judge against (default: the FE "
+                                                         "reference at --reference-resolution)")
+    ref.add_argument("--reference-resolution", default="reference", metavar="NAME",
+                     help="the FE resolution of the reference: reference (default) or default")
+    st.add_argument("--out", help="folder for study.csv and study.html (default results/study-<scene>)")
+    st.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
+    st.add_argument("--scheduler", metavar="ADDRESS", help="run the points on this Dask distributed scheduler "
+                                                           "(tcp://HOST:PORT) instead of local processes")
+    st.add_argument("--store", default="results/store", help="the result store (default results/store)")
+    st.add_argument("--no-store", action="store_true", help="compute every point, keep nothing between studies")
+    st.add_argument("--target", metavar="QUANTITY.METRIC=VALUE", help="print the cheapest configuration meeting it, "
+                                                                      "e.g. M_mid_1.rms_rel=0.01")
+    st.add_argument("--write-scene", metavar="FILE", help="with --target: write the scene with that configuration")
+    st.add_argument("--quiet", action="store_true", help="no progress bar")
+    st.set_defaults(func=_study)
     sc = sub.add_parser("scenes", help="list the bundled scenes; their names work wherever a scene file does")
     sc.set_defaults(func=_scenes)
     return p

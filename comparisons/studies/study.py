@@ -15,6 +15,8 @@ from pathlib import Path
 
 from ..metrics.compare import compare_results
 from ..runs.parallel import Task, cost, run_tasks
+from ..runs.provenance import check_against_scene
+from .distributed import run_on_dask
 from ..runs.results import read_result
 from ..scenes.reader import Scene, fem_options_from
 from .design import Point
@@ -35,6 +37,7 @@ class Study:
     floor: dict = field(default_factory=dict)          # quantity -> the reference's own rms_rel error
     reference_wall_s: float = math.nan
     failures: list[str] = field(default_factory=list)
+    paths: dict = field(default_factory=dict)          # Point -> its result file; "reference" -> the reference's
 
     @property
     def unresolved(self) -> list[str]:
@@ -60,7 +63,12 @@ def resolution(name: str, refinements: int = 0) -> Point:
 
 
 def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, reference_resolution="reference",
-              jobs: int = 2, store: Store | None = Store(), progress: bool = True) -> Study:
+              jobs: int = 2, store: Store | None = Store(), progress: bool = True, scheduler: str | None = None) -> Study:
+    """Run what the store lacks (local processes, or the Dask scheduler at ``scheduler``), then judge
+    every point against the reference: the reference file given (an FE result of this scene), or
+    the FE reference at ``reference_resolution``."""
+    if reference_file:
+        check_against_scene(read_result(reference_file), scene, "fem")
     out = Path(out_dir)
     runs_dir = out / "runs"
     reference = None if reference_file else resolution(reference_resolution)
@@ -74,12 +82,18 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
 
     todo = [p for p in wanted if store is None or not store.usable(scene, p.model, p.options)[0]]
     tasks = [Task(str(scene.path), p.model, str(place(p)), p.overrides) for p in todo]
-    outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
-                            jobs=min(jobs, max(len(tasks), 1)), progress=progress) if tasks else ([], [])
+    if not tasks:
+        outcomes = []
+    elif scheduler:
+        outcomes = run_on_dask(tasks, scheduler, progress)
+    else:
+        outcomes, _ = run_tasks(tasks, [scene.duration] * len(tasks), [cost(t, scene) for t in tasks],
+                                jobs=min(jobs, len(tasks)), progress=progress)
     failures = [f"{p.label}: {o.message}" for p, o in zip(todo, outcomes) if o.status.startswith("error")]
     broken = {p for p, o in zip(todo, outcomes) if o.status.startswith("error")}
     ref = read_result(reference_file) if reference_file else read_result(place(reference))
-    study = Study(scene, reference, [], [], failures=failures, reference_wall_s=float(ref.stats.get("wall_time", math.nan)))
+    study = Study(scene, reference, [], [], failures=failures, reference_wall_s=float(ref.stats.get("wall_time", math.nan)),
+                  paths={"reference": Path(reference_file) if reference_file else place(reference)})
     if floor_point is not None and floor_point not in broken:
         fine = read_result(place(floor_point))
         floor_rows = compare_results(scene, ref, fine).rows
@@ -88,6 +102,7 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
         if p in broken:
             continue
         res = read_result(place(p))
+        study.paths[p] = place(p)
         cmp = compare_results(scene, res, ref)
         if not study.quantities:
             study.quantities = [r["quantity"] for r in cmp.rows]
@@ -165,3 +180,20 @@ def read_csv(path) -> list[dict]:
             return text
     with Path(path).open() as f:
         return [{k: value(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
+def write_outputs(study: Study, out_dir) -> tuple[Path, Path]:
+    """study.csv and study.html in out_dir."""
+    from .page import page
+    out = Path(out_dir)
+    csv_path = write_csv(study, out / "study.csv")
+    figure6 = {}
+    for p, path in study.paths.items():
+        if isinstance(p, Point) and p.model == "modal" and p.overrides in ((("transverse_modes", 1),),
+                                                                          (("transverse_modes", 3),)):
+            figure6[p.overrides[0][1]] = read_result(path)
+    if figure6:
+        figure6["reference"] = read_result(study.paths["reference"])
+    html_path = out / "study.html"
+    html_path.write_text(page(study, figure6))
+    return csv_path, html_path

@@ -1,0 +1,188 @@
+"""``study.html``: what accuracy costs, self-contained like the report's pages.
+
+Error against wall time per quantity with both models' points on one chart and the Pareto front;
+error against the mode count and the grid; the cheapest configuration reaching 1 %, 5 % and 10 %;
+the FE levels' convergence with the observed order; the paper's figure 6 where the study holds
+its two runs; findings in words.
+"""
+from __future__ import annotations
+
+import io
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..report import html  # noqa: E402
+from ..report.figures import FE_STYLE, MODAL_STYLE, label  # noqa: E402
+from .study import PARETO_METRIC, TARGETS, Study, _finite  # noqa: E402
+
+COLOURS = {"modal": "tab:red", "fem": "black"}
+MAIN = ("w_mid", "M_mid", "eps_p_bot", "theta")
+
+
+def main_quantities(study: Study) -> list[str]:
+    """The quantities the charts show: midspan deflection, moment, plastic strain and angle of each beam."""
+    return [q for q in study.quantities if q.rpartition("_")[0] in MAIN]
+
+
+def _png(fig) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=96)
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def cost_chart(study: Study, quantity: str) -> bytes:
+    col = f"{quantity}.{PARETO_METRIC}"
+    fig, ax = plt.subplots(figsize=(7.0, 3.2), layout="constrained")
+    for model in ("modal", "fem"):
+        rows = [r for r in study.rows if r["model"] == model and _finite(r.get(col)) and r[col] > 0]
+        if not rows:
+            continue
+        ax.scatter([r["wall_s"] for r in rows], [r[col] for r in rows], s=18, color=COLOURS[model],
+                   label=f"{model} points", zorder=3)
+        front = sorted((r for r in rows if r.get(f"pareto.{quantity}")), key=lambda r: r["wall_s"])
+        if front:
+            ax.plot([r["wall_s"] for r in front], [r[col] for r in front], color=COLOURS[model], lw=0.8,
+                    ls="--", label=f"{model} Pareto front")
+    floor = study.floor.get(quantity)
+    if floor and floor > 0:
+        ax.axhline(floor, color="grey", lw=0.8, ls=":", label="reference's own error (floor)")
+    for t in TARGETS:
+        ax.axhline(t, color="tab:blue", lw=0.4, alpha=0.5)
+    ax.set(xscale="log", yscale="log", xlabel="wall time (s)", ylabel=f"{PARETO_METRIC} against the reference",
+           title=f"{label(quantity, len(study.scene.beams))[0]}: error against cost")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="best")
+    return _png(fig)
+
+
+def factor_chart(study: Study, option: str, quantities) -> bytes | None:
+    """Error against one swept modal option, over the points that differ from the scene only in it."""
+    rows = [r for r in study.rows if r["model"] == "modal" and option in r
+            and sum(k in r for k in SWEPT_OPTIONS) == 1]
+    if len(rows) < 2:
+        return None
+    def position(v):
+        return v[0] * v[1] if isinstance(v, tuple) else v
+    rows.sort(key=lambda r: position(r[option]))
+    fig, ax = plt.subplots(figsize=(7.0, 3.0), layout="constrained")
+    x = [position(r[option]) for r in rows]
+    for q in quantities:
+        y = [r.get(f"{q}.{PARETO_METRIC}") for r in rows]
+        ax.plot(x, [v if _finite(v) and v > 0 else np.nan for v in y], marker="o", ms=3, lw=1.0,
+                label=label(q, len(study.scene.beams))[0])
+    ax.set(xlabel=option + (" (cells n1 x n2)" if option == "grid" else ""), ylabel=PARETO_METRIC, yscale="log",
+           title=f"error against {option}")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    return _png(fig)
+
+
+SWEPT_OPTIONS = ("transverse_modes", "axial_modes", "grid", "stiffening", "axial", "rtol", "atol",
+                 "integrator", "velocity_atol", "elements_per_beam", "dt", "fibre_layers", "quadrature_points",
+                 "plasticity", "max_step", "axial_family", "transverse_family", "quasi_static_iterations")
+
+
+def cheapest_table(study: Study) -> str:
+    rows = []
+    for q in main_quantities(study):
+        for model in ("modal", "fem"):
+            cells = []
+            for t in TARGETS:
+                best = study.cheapest(q, PARETO_METRIC, t, model)
+                cells.append(f"{best['label'].partition(': ')[2]} ({best['wall_s']:.3g} s)" if best else "none")
+            rows.append([q, model] + cells)
+    return html.table(["quantity", "model"] + [f"{100 * t:.0f} %" for t in TARGETS], rows, text_columns=5)
+
+
+def convergence_table(study: Study) -> str:
+    """The FE levels (points that refine elements and step) against the reference, with the observed
+    order of each halving of the step."""
+    fem = sorted((r for r in study.rows if r["model"] == "fem" and "dt" in r), key=lambda r: -r["dt"])
+    if len(fem) < 2:
+        return "<p>The study holds fewer than two FE levels; run <code>beamval study fem</code> for them.</p>"
+    out_rows = []
+    for q in main_quantities(study):
+        errors = [r.get(f"{q}.{PARETO_METRIC}") for r in fem]
+        orders = [""] + [f"{math.log2(a / b):.2f}" if _finite(a) and _finite(b) and a > 0 and b > 0 else ""
+                         for a, b in zip(errors, errors[1:])]
+        out_rows.append([q] + [f"{e:.3g} (order {o})" if o else f"{e:.3g}" for e, o in zip(errors, orders)])
+    head = ["quantity"] + [f"{r.get('elements_per_beam')} el, dt {r['dt']:.3g}" for r in fem]
+    return html.table(head, out_rows, text_columns=len(head))
+
+
+def findings(study: Study) -> list[str]:
+    out = []
+    for q in main_quantities(study):
+        name = label(q, len(study.scene.beams))[0]
+        if q in study.unresolved:
+            out.append(f"{name}: the reference itself moves by {100 * study.floor[q]:.0f} % under one refinement; "
+                       "it does not converge (a perfectly plastic hinge), so no error on it is meaningful.")
+            continue
+        for t in TARGETS:
+            modal = study.cheapest(q, PARETO_METRIC, t, "modal")
+            fem = study.cheapest(q, PARETO_METRIC, t, "fem")
+            if modal:
+                text = f"{name} within {100 * t:.0f} % (RMS): cheapest modal configuration {modal['label'].partition(': ')[2]} in {modal['wall_s']:.3g} s"
+                if fem:
+                    text += (f"; the FE reference reaches it at {fem['label'].partition(': ')[2]} in {fem['wall_s']:.3g} s, so the "
+                             + ("modal model is cheaper" if modal["wall_s"] < fem["wall_s"] else "FE reference is cheaper"))
+                out.append(text + ".")
+                break
+        else:
+            out.append(f"{name}: no swept configuration comes within {100 * TARGETS[-1]:.0f} %.")
+    for f in study.failures:
+        out.append(f"A point failed: {f}")
+    return out
+
+
+def figure_6(study: Study, results: dict) -> str:
+    """The paper's figure 6: the midspan deflection with 1 and with 3 transverse modes, and the reference."""
+    if not all(k in results for k in (1, 3, "reference")):
+        return ""
+    fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
+    ref = results["reference"]
+    ax.plot(ref.t, ref.series["w_mid_1"], **{**FE_STYLE, "label": "FE reference"})
+    for n, style in ((1, dict(color="tab:orange", lw=0.9, ls="-.")), (3, MODAL_STYLE)):
+        r = results[n]
+        ax.plot(r.t, r.series["w_mid_1"], **{**style, "label": f"modal, {n} transverse mode{'s' if n > 1 else ''}"})
+    ax.set(xlabel="t (s)", ylabel="m", title="midspan deflection, 1 against 3 transverse modes (the paper's figure 6)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return "<h2>1 against 3 transverse modes</h2>" + html.image(_png(fig), "figure 6")
+
+
+def page(study: Study, figure6_results: dict | None = None) -> str:
+    s = study.scene
+    parts = [f"<h1>What accuracy costs: {html.esc(s.title)}</h1>",
+             f"<p>{len(study.rows)} configurations against the FE reference "
+             f"({html.esc(study.reference.label if study.reference else 'a given result file')}, "
+             f"{study.reference_wall_s:.3g} s). Errors are {PARETO_METRIC} (RMS over the run / the reference's peak); "
+             "wall times are each run's own, kernels warm.</p>"]
+    parts.append("<h2>Findings</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>' for f in findings(study)))
+    parts.append("<h2>The reference's own error</h2><p>Against one refinement beyond it (twice the elements, half "
+                 "the step): errors below this floor are not resolved.</p>"
+                 + html.table(["quantity", "floor (rms_rel)", "resolved"],
+                              [[q, study.floor.get(q), "no" if q in study.unresolved else "yes"]
+                               for q in study.quantities], text_columns=1))
+    parts.append("<h2>Cheapest configuration reaching 1 %, 5 % and 10 %</h2>" + cheapest_table(study))
+    parts.append("<h2>Error against cost</h2>" + "".join(
+        html.image(cost_chart(study, q), f"{q}: error against wall time") for q in main_quantities(study)))
+    for option in ("transverse_modes", "grid"):
+        chart = factor_chart(study, option, main_quantities(study))
+        if chart:
+            parts.append(f"<h2>Error against {option}</h2>" + html.image(chart, f"error against {option}"))
+    parts.append("<h2>The FE levels' convergence</h2>" + convergence_table(study))
+    if figure6_results:
+        parts.append(figure_6(study, figure6_results))
+    table_rows = [[r["label"], r["status"], r["wall_s"]] + [r.get(f"{q}.{PARETO_METRIC}") for q in main_quantities(study)]
+                  + ["yes" if r["pareto"] else ""] for r in study.rows]
+    parts.append("<h2>Every point</h2>" + html.table(
+        ["configuration", "status", "wall (s)"] + [f"{q} {PARETO_METRIC}" for q in main_quantities(study)] + ["Pareto"],
+        table_rows, text_columns=2))
+    return html.page(f"Study: {s.title}", "\n".join(parts))
