@@ -1,0 +1,106 @@
+"""A small mode study of the elasto-plastic single pendulum (0.1 s): the table reads back, its Pareto
+flags follow from its rows, the deflection and moment errors fall with the modes, the store spares
+a second run and recomputes a damaged entry, and the points run on Dask give the same table."""
+import math
+from pathlib import Path
+
+import pytest
+
+from comparisons.scenes.reader import BUNDLED, parse_scene
+from comparisons.studies import design, study as study_module
+from comparisons.studies.store import Store
+from comparisons.studies.study import read_csv, run_study, write_outputs
+
+QUANTITIES = ("w_mid_1", "M_mid_1", "eps_p_bot_1")
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("study")
+    text = (BUNDLED / "paper_single_epp.toml").read_text().replace("duration = 2.0", "duration = 0.1")
+    path = folder / "short_epp.toml"
+    path.write_text(text)
+    return parse_scene(text, path)
+
+
+@pytest.fixture(scope="module")
+def first(scene, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("first")
+    points = design.sweep_points(scene, ["modal.transverse_modes=1,3,6"])
+    store = Store(folder / "store")
+    st = run_study(scene, points, folder, reference_resolution="default", jobs=2, store=store, progress=False)
+    write_outputs(st, folder)
+    return folder, points, store, st
+
+
+def test_the_table_reads_back_with_its_pareto_flags(first):
+    folder, _, _, st = first
+    rows = read_csv(folder / "study.csv")
+    assert [r["transverse_modes"] for r in rows] == [1, 3, 6] and all(r["model"] == "modal" for r in rows)
+    for r, kept in zip(rows, st.rows):
+        for q in QUANTITIES:
+            assert r[f"{q}.rms_rel"] == kept[f"{q}.rms_rel"]          # repr round-trips a float
+    for q in QUANTITIES:
+        col = f"{q}.rms_rel"
+        for r in rows:
+            dominated = any(o is not r and o["wall_s"] <= r["wall_s"] and o[col] <= r[col]
+                            and (o["wall_s"] < r["wall_s"] or o[col] < r[col]) for o in rows)
+            assert r[f"pareto.{q}"] is (not dominated)
+        assert any(r[f"pareto.{q}"] for r in rows)                   # the most accurate point always is
+    assert all(r["pareto"] is any(r[f"pareto.{q}"] for q in st.quantities) for r in rows)
+    page = (folder / "study.html").read_text()
+    assert "Cheapest configuration" in page and "1 against 3 transverse modes" in page
+
+
+def test_errors_fall_as_modes_are_added(first):
+    """Galerkin with more modes of the same family: the deflection and moment errors fall (by a
+    factor of two at least from 1 to 6 modes); the floor (the reference against its refinement) is
+    below every one of them."""
+    _, _, _, st = first
+    for q in ("w_mid_1", "M_mid_1"):
+        e = [r[f"{q}.rms_rel"] for r in st.rows]
+        assert e[0] > e[1] > e[2] and e[2] < 0.5 * e[0], (q, e)
+        assert st.floor[q] < e[2]
+    assert st.unresolved == []
+
+
+def test_a_second_study_computes_nothing(first, monkeypatch):
+    folder, points, store, st = first
+    monkeypatch.setattr(study_module, "run_tasks", lambda *a, **k: pytest.fail("a stored point ran again"))
+    again = run_study(st.scene, points, folder, reference_resolution="default", store=store, progress=False)
+    assert [r["wall_s"] for r in again.rows] == [r["wall_s"] for r in st.rows]
+
+
+def test_a_damaged_store_entry_is_computed_again(first, monkeypatch):
+    folder, points, store, st = first
+    entry = store.path(st.scene, "modal", points[1].options)
+    data = bytearray(entry.read_bytes())
+    middle = len(data) // 2
+    data[middle:middle + 4096] = bytes(4096)
+    entry.write_bytes(bytes(data))
+    assert store.usable(st.scene, "modal", points[1].options)[1].startswith("damaged")
+    ran = []
+    real = study_module.run_tasks
+
+    def counting(tasks, *args, **kwargs):
+        ran.extend(t.overrides for t in tasks)
+        return real(tasks, *args, **kwargs)
+    monkeypatch.setattr(study_module, "run_tasks", counting)
+    again = run_study(st.scene, points, folder, reference_resolution="default", store=store, jobs=1, progress=False)
+    assert ran == [points[1].overrides]
+    for a, b in zip(again.rows, st.rows):
+        assert a["w_mid_1.rms_rel"] == b["w_mid_1.rms_rel"]          # the model is deterministic
+
+
+def test_the_points_run_on_dask_give_the_same_table(first, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    _, points, _, st = first
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        on_dask = run_study(st.scene, points, tmp_path, reference_resolution="default", store=Store(tmp_path / "store"),
+                            progress=False, scheduler=cluster.scheduler_address)
+    assert len(on_dask.rows) == len(st.rows)
+    for a, b in zip(on_dask.rows, st.rows):
+        for q in st.quantities:
+            for m in ("max_rel", "rms_rel"):
+                x, y = a[f"{q}.{m}"], b[f"{q}.{m}"]
+                assert (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-12 * max(abs(y), 1e-300), (q, m, x, y)
