@@ -263,7 +263,7 @@ def _pair_figures(pages: list[ScenePage]) -> str:
     return "".join(out)
 
 
-def index_html(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
+def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy: str = "") -> str:
     parts = ["<h1>Validation report: modal model against the FE reference</h1>",
              f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
              "the metric table, the runs and the scene file.</p>", "<h2>Scenes</h2>"]
@@ -304,4 +304,6 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float) -> str:
         parts.append(html.table(["claim", "FE reference", "modal model"], rows, classes, text_columns=3))
         parts.append("<p>Where a claim holds in one model and not in the other, the models disagree about it; "
                      "that is a finding, and the scene's page shows where the series part.</p>")
+    if accuracy:
+        parts.append("<h2>What accuracy costs</h2>" + accuracy)
     return html.page("Validation report", "\n".join(parts))

@@ -24,6 +24,7 @@ from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import read_pair
 from ..scenes.reader import Scene, load_scene
 from .claims import paper_claims
+from . import html
 from .pages import MODEL_TITLES, ScenePage, index_html, scene_html
 
 MODELS = ("fem", "modal")
@@ -117,8 +118,39 @@ def _build_into(out: Path, scenes, jobs, progress, force, t0):
         if not (out / p.file).exists():         # a page's worker that died: its page says so
             (out / p.file).write_text(scene_html(pages[i], data))
     claims = paper_claims([p for p in pages if p.comparison is not None])
-    (out / "index.html").write_text(index_html(pages, claims, time.perf_counter() - t0))
+    accuracy = _accuracy_study(pages, out, jobs, progress)
+    (out / "index.html").write_text(index_html(pages, claims, time.perf_counter() - t0, accuracy))
     return pages
+
+
+ACCURACY_SCENE = "paper_single_epp"
+ACCURACY_SWEEP = ("modal.transverse_modes=1,3,6,10", "modal.grid=[20,10],[40,20]")
+
+
+def _accuracy_study(pages, out: Path, jobs: int, progress: bool) -> str:
+    """A small mode study of the elasto-plastic single pendulum, judged against this report's own
+    FE run of it (no run beyond the report's): its Pareto chart, and its page beside the index."""
+    page = next((p for p in pages if p.scene.name == ACCURACY_SCENE and p.comparison is not None), None)
+    if page is None:
+        return ""
+    from ..studies.design import sweep_points
+    from ..studies.page import cost_chart
+    from ..studies.study import run_study, write_outputs
+    try:
+        study = run_study(page.scene, sweep_points(page.scene, list(ACCURACY_SWEEP)), out / "study",
+                          reference_file=result_path(out / "data", page.scene, "fem"), jobs=jobs, store=None,
+                          progress=progress)
+        write_outputs(study, out / "study")
+        chart = cost_chart(study, "M_mid_1")
+    except Exception as e:                      # the study is a section: its failure must not lose the report
+        return f'<p class="fail">The mode study failed: {html.esc(type(e).__name__)}: {html.esc(e)}</p>'
+    best = study.cheapest("M_mid_1", "rms_rel", 0.05, "modal")
+    text = (f"<p>{len(study.rows)} modal configurations of {html.esc(page.scene.title)} (1, 3, 6 and 10 transverse "
+            "modes, two plastic grids), each against this report's FE run of the scene. "
+            + (f"The cheapest within 5 % RMS in the midspan moment: {html.esc(best['label'])}, "
+               f"{best['wall_s']:.3g} s. " if best else "None is within 5 % RMS in the midspan moment. ")
+            + 'The whole study: <a href="study/study.html">study/study.html</a> (table: study/study.csv).</p>')
+    return text + html.image(chart, "midspan moment error against wall time")
 
 
 def _problem(outcomes: dict) -> str:
