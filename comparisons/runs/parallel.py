@@ -221,8 +221,9 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, o
             outcomes[i] = f.result()
             reached[tasks[i]] = costs[i]
             finished = sum(o is not None for o in outcomes)
-            bar.set_postfix_str(f"{finished}/{len(tasks)} runs done, last {Path(tasks[i].out).name}",
-                                refresh=False)
+            running = sum(g.running() for g in futures if g in pending)
+            bar.set_postfix_str(f"{finished} done, {running} running, {len(tasks) - finished - running} left; "
+                                f"last {Path(tasks[i].out).name}", refresh=False)
             follow = after(outcomes[i]) if after else None
             if follow:
                 fn, args, c = follow
