@@ -104,3 +104,20 @@ def test_the_points_run_on_dask_give_the_same_table(first, tmp_path):
             for m in ("max_rel", "rms_rel"):
                 x, y = a[f"{q}.{m}"], b[f"{q}.{m}"]
                 assert (math.isnan(x) and math.isnan(y)) or abs(x - y) <= 1e-12 * max(abs(y), 1e-300), (q, m, x, y)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--sweep", "modal.transverse_modes=0,3"], "modal.transverse_modes: 0 must be >= 1"),
+    (["--sweep", "modal.foo=1"], "modal.foo: unknown key"),
+    (["--sweep", "transverse_modes=1"], "write KEY=V1,V2,..."),
+    (["--sweep", "modal.grid=[20,10"], "not TOML values"),
+    (["--sweep", "fem.dt=3e-4"], "must divide scene.output_interval"),
+    (["--sweep", "modal.transverse_modes=1", "--target", "M_mid_1.freq_ref_hz=1"], "max_rel, rms_rel"),
+    ([], "nothing to run"),
+])
+def test_a_bad_study_is_refused_before_any_run(tmp_path, capsys, monkeypatch, argv, words):
+    from comparisons.cli import main
+    monkeypatch.setattr(study_module, "run_tasks", lambda *a, **k: pytest.fail("a point ran"))
+    assert main(["study", "paper_single_epp", "--no-store", "--out", str(tmp_path), "--quiet"] + argv) == 2
+    assert words in capsys.readouterr().err
+    assert not (tmp_path / "study.csv").exists()
