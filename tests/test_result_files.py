@@ -336,17 +336,18 @@ def test_export_checks_the_result_against_a_scene_when_given_one(tmp_path, capsy
 
 
 def test_a_result_records_the_code_it_was_computed_with(tmp_path):
-    """The hash of the installed source: equal for two results of one build, and it is what the
-    source files hash to (so an edit of any model or harness file changes it)."""
+    """The hash of the installed source a result depends on: equal for two results of one build,
+    and what the models' and the run path's files hash to (so an edit of any of them changes it)."""
     import hashlib
-    import comparisons
     from comparisons.runs.results import PACKAGES, code_sha256
     _, scene = make_scene(tmp_path)
     a, b = read_result(write(tmp_path / "a.h5", scene)), read_result(write(tmp_path / "b.h5", scene, "fem"))
     assert a.attrs["code_sha256"] == b.attrs["code_sha256"] == code_sha256()
-    root = Path(comparisons.__file__).parent.parent
+    root = Path(__file__).resolve().parent.parent
+    assert PACKAGES == ("modal_model", "fem_reference", "comparisons.scenes", "comparisons.runs")
     h = hashlib.sha256()
     for package in PACKAGES:
-        for path in sorted((root / package).rglob("*.py")):
-            h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+        folder = root / package.replace(".", "/")
+        for path in sorted(folder.rglob("*.py")):
+            h.update(package.encode() + b"/" + str(path.relative_to(folder)).encode() + b"\0" + path.read_bytes() + b"\0")
     assert h.hexdigest() == code_sha256()

@@ -54,7 +54,9 @@ class ResultError(ValueError):
         return type(self), (self.path, self.message)
 
 
-PACKAGES = ("modal_model", "fem_reference", "comparisons")
+# the code a result depends on: the models, and the harness's path from a scene to a result file
+# (an edit of the pages or the studies changes no result, and keeps a study's store valid)
+PACKAGES = ("modal_model", "fem_reference", "comparisons.scenes", "comparisons.runs")
 
 
 def suite_version() -> str:
@@ -66,13 +68,13 @@ def suite_version() -> str:
 
 @functools.lru_cache(maxsize=1)
 def code_sha256() -> str:
-    """One hash of the source of both models and the harness, as installed: it tells two builds of
+    """One hash of the source a result depends on (PACKAGES), as installed: it tells two builds of
     one version apart (an edit, a checkout of another commit), with or without git."""
     h = hashlib.sha256()
     for package in PACKAGES:
         root = Path(importlib.import_module(package).__file__).parent
         for path in sorted(root.rglob("*.py")):
-            h.update(str(path.relative_to(root.parent)).encode() + b"\0" + path.read_bytes() + b"\0")
+            h.update(package.encode() + b"/" + str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()
 
 
