@@ -136,7 +136,7 @@ def columns(study: Study) -> list[str]:
     swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "wall_s", "steps",
                                                         "rhs_evaluations", "newton_iterations", "pareto"}
                    - {f"{q}.{m}" for q in study.quantities for m in METRICS} - {f"pareto.{q}" for q in study.quantities})
-    return (["model"] + swept + ["status", "wall_s", "steps", "rhs_evaluations", "newton_iterations"]
+    return (["model"] + swept + ["label", "status", "wall_s", "steps", "rhs_evaluations", "newton_iterations"]
             + [f"{q}.{m}" for q in study.quantities for m in METRICS] + ["pareto"]
             + [f"pareto.{q}" for q in study.quantities])
 
