@@ -187,6 +187,14 @@ def _study(args) -> int:
         print(f"beamval study: a point failed: {f}", file=sys.stderr)
     if target:
         quantity, metric, limit = target
+        if quantity not in study.quantities:
+            print(f"beamval study: --target: {quantity!r} is not compared; the quantities are "
+                  f"{', '.join(study.quantities)}", file=sys.stderr)
+            return 2
+        if quantity in study.unresolved:
+            print(f"the reference moves by {study.floor[quantity]:.2g} (rms_rel) on {quantity} under one refinement: "
+                  "it cannot judge the target")
+            return 1
         best = study.cheapest(quantity, metric, limit)
         if best is None:
             print(f"no swept configuration reaches {quantity}.{metric} <= {limit:g}")

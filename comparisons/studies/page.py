@@ -95,7 +95,8 @@ def cheapest_table(study: Study) -> str:
             cells = []
             for t in TARGETS:
                 best = study.cheapest(q, PARETO_METRIC, t, model)
-                cells.append(f"{best['label'].partition(': ')[2]} ({best['wall_s']:.3g} s)" if best else "none")
+                cells.append("reference not converged" if q in study.unresolved else
+                             f"{best['label'].partition(': ')[2]} ({best['wall_s']:.3g} s)" if best else "none")
             rows.append([q, model] + cells)
     return html.table(["quantity", "model"] + [f"{100 * t:.0f} %" for t in TARGETS], rows, text_columns=5)
 
@@ -121,8 +122,9 @@ def findings(study: Study) -> list[str]:
     for q in main_quantities(study):
         name = label(q, len(study.scene.beams))[0]
         if q in study.unresolved:
-            out.append(f"{name}: the reference itself moves by {100 * study.floor[q]:.0f} % under one refinement; "
-                       "it does not converge (a perfectly plastic hinge), so no error on it is meaningful.")
+            out.append(f"{name}: the reference itself moves by {100 * study.floor[q]:.2g} % under one refinement: it is "
+                       "not converged there (with perfect plasticity the yielding zone does not converge under "
+                       "refinement), so no error on it below that is meaningful, and no target is judged on it.")
             continue
         for t in TARGETS:
             modal = study.cheapest(q, PARETO_METRIC, t, "modal")

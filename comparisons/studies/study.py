@@ -24,7 +24,9 @@ from .store import Store
 
 METRICS = ("max_rel", "rms_rel")
 PARETO_METRIC = "rms_rel"
-UNRESOLVED_FLOOR = 0.1          # a reference that moves this much under refinement resolves nothing finer
+# a reference that moves by more than this under one refinement is not converged on that quantity
+# (the elasto-plastic double pendulum's inner midspan fibres: 4 to 5 %): it cannot judge a 1 % target
+UNRESOLVED_FLOOR = 0.02
 TARGETS = (0.01, 0.05, 0.10)
 
 
@@ -44,7 +46,10 @@ class Study:
         return [q for q in self.quantities if self.floor.get(q, 0.0) > UNRESOLVED_FLOOR]
 
     def cheapest(self, quantity: str, metric: str, limit: float, model: str | None = None) -> dict | None:
-        """The cheapest point whose error on quantity.metric is at most limit."""
+        """The cheapest point whose error on quantity.metric is at most limit (none on a quantity the
+        reference does not resolve)."""
+        if quantity in self.unresolved:
+            return None
         ok = [r for r in self.rows if (model is None or r["model"] == model)
               and _finite(r.get(f"{quantity}.{metric}")) and r[f"{quantity}.{metric}"] <= limit]
         return min(ok, key=lambda r: r["wall_s"], default=None)
