@@ -121,3 +121,16 @@ def test_a_bad_study_is_refused_before_any_run(tmp_path, capsys, monkeypatch, ar
     assert main(["study", "paper_single_epp", "--no-store", "--out", str(tmp_path), "--quiet"] + argv) == 2
     assert words in capsys.readouterr().err
     assert not (tmp_path / "study.csv").exists()
+
+
+def test_a_quantity_the_reference_does_not_resolve_is_judged_against_no_target(first):
+    """A reference that moves by 5 % under refinement (the double pendulum's inner fibres) cannot say
+    which configuration reaches 1 % or 10 %: none is named, and the findings say why."""
+    from dataclasses import replace
+
+    from comparisons.studies.page import findings
+    _, _, _, st = first
+    assert st.cheapest("w_mid_1", "rms_rel", 0.5) is not None
+    shaky = replace(st, floor={**st.floor, "w_mid_1": 0.05})
+    assert shaky.unresolved == ["w_mid_1"] and shaky.cheapest("w_mid_1", "rms_rel", 0.5) is None
+    assert any("not converged" in f and "midspan deflection" in f for f in findings(shaky))
