@@ -211,6 +211,48 @@ def _study(args) -> int:
     return 0
 
 
+def _regress(args) -> int:
+    from .runs import baselines
+    folder = Path(args.baselines)
+    if args.scenes:
+        pairs = [(name, m) for name in args.scenes for m in MODELS]
+    else:
+        pairs = sorted(tuple(p.name[:-3].rsplit(".", 1)) for p in folder.glob("*.h5"))
+        if not pairs:
+            print(f"beamval regress: no baselines in {folder}; make them with beamval bless SCENE", file=sys.stderr)
+            return 2
+    failed = 0
+    for name, model in pairs:
+        moved, same_scene = baselines.regress(name, model, folder)
+        note = "" if same_scene else " (the scene's text differs from the baseline's)"
+        label = Path(name).stem
+        if moved:
+            failed += 1
+            print(f"FAIL {label} [{model}]{note}:")
+            for shift in moved:
+                print(f"  {shift.describe()}")
+        else:
+            print(f"ok   {label} [{model}]{note}")
+    if failed:
+        print(f"beamval regress: {failed} of {len(pairs)} runs moved beyond their baselines' tolerances; "
+              "if the change is meant, beamval bless the scenes", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _bless(args) -> int:
+    from .runs import baselines
+    for name in args.scenes:
+        for model in MODELS:
+            existed = baselines.path_of(args.baselines, load_scene(name).name, model).exists()
+            new, changes = baselines.bless(name, model, args.baselines)
+            state = "what changed:" if changes else "unchanged" if existed else "new"
+            print(f"blessed {baselines.path_of(args.baselines, new.scene_name, model)}: {state}")
+            for c in changes:
+                print(f"  {c}")
+    return 0
+
+
 def _scenes(args) -> int:
     from .scenes.reader import bundled_scenes
     scenes = {name: load_scene(path) for name, path in bundled_scenes().items()}
@@ -289,6 +331,17 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--write-scene", metavar="FILE", help="with --target: write the scene with that configuration")
     st.add_argument("--quiet", action="store_true", help="no progress bar")
     st.set_defaults(func=_study)
+    rg = sub.add_parser("regress", help="run scenes (short versions) and compare both models with their golden "
+                                        "baselines; exits 1 naming every quantity that moved beyond its tolerance")
+    rg.add_argument("scenes", nargs="*", help="scene files or bundled names (default: every scene with a baseline)")
+    rg.add_argument("--baselines", default=str(Path(__file__).resolve().parent.parent / "tests" / "baselines"),
+                    help="the baselines' folder (default tests/baselines)")
+    rg.set_defaults(func=_regress)
+    bl = sub.add_parser("bless", help="rewrite the golden baselines of scenes, both models, and print what changed")
+    bl.add_argument("scenes", nargs="+", help="scene files or bundled names")
+    bl.add_argument("--baselines", default=str(Path(__file__).resolve().parent.parent / "tests" / "baselines"),
+                    help="the baselines' folder (default tests/baselines)")
+    bl.set_defaults(func=_bless)
     sc = sub.add_parser("scenes", help="list the bundled scenes; their names work wherever a scene file does")
     sc.set_defaults(func=_scenes)
     return p

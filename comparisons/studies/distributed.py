@@ -33,6 +33,9 @@ def _write(path: Path, data: bytes):
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".part")
     with os.fdopen(fd, "wb") as f:
         f.write(data)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)              # as a file made by open(), not mkstemp's private one
     os.replace(tmp, path)
 
 
