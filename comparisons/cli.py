@@ -38,6 +38,10 @@ def _run(args) -> int:
             status = 1
         else:
             print(f"{out}  ({res.stats['wall_time']:.2f} s wall, {res.stats['steps']} steps)")
+        validity = getattr(res, "validity", "valid")
+        if validity != "valid":
+            print(f"{path}: the {args.model} model is {validity}; its results after that are outside what it "
+                  "can represent", file=sys.stderr)
     return status
 
 
@@ -105,6 +109,8 @@ def _compare(args) -> int:
           + (f" (forced: {'; '.join(forced)})" if forced else ""))
     print(compare.format_table(cmp))
     print(compare.format_failures(cmp))
+    for name, r in (("modal", cmp.modal), ("fem", cmp.fem)):
+        print(f"validity of the {name} run: {r.validity}")
     for name, r in (("modal", cmp.modal), ("fem", cmp.fem)):
         if r.status != "ok":
             print(f"note: the {name} run stopped at t = {r.t_fail:.6g} s ({r.status}); compared up to there",

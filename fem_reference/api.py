@@ -99,6 +99,7 @@ class FEResult:
     metadata: dict = field(default_factory=dict)
     snapshots: Optional[dict] = None
     extra: dict = field(default_factory=dict)
+    validity: str = "valid"          # or which stated limit was first exceeded, when (validity.py)
 
     @property
     def ok(self) -> bool:

@@ -5,7 +5,8 @@ import time
 
 import numpy as np
 
-from .api import FEOptions, FEResult, SimulationError, System
+from .api import Clamp, FEOptions, FEResult, SimulationError, System
+from .validity import first_violation
 from .assembly import Model
 from .banded import band_solve
 from .energy import energy_series
@@ -215,11 +216,20 @@ def simulate(system: System, duration: float, output_interval: float, options: F
             "element_beam": model.elem_beam.copy(),
         }
     extra = {"W_ext": W_ext.copy(), "V_grav_absolute": V.copy()}
+    validity = first_violation(rows[:, 0], series, not system.loads and not _turned(system, duration))
+    metadata["validity"] = validity
     result = FEResult(t=rows[:, 0].copy(), series=series, stats=stats, status=status, t_fail=t_fail,
-                      metadata=metadata, snapshots=snapshots, extra=extra)
+                      metadata=metadata, snapshots=snapshots, extra=extra, validity=validity)
     if failed and raise_on_failure:
         raise SimulationError(status, result)
     return result
+
+
+def _turned(system: System, duration: float) -> bool:
+    """Whether a clamp turns during the run (its rotation does work on the system)."""
+    times = np.linspace(0.0, duration, 33)
+    return any(isinstance(j, Clamp) and j.rotation is not None and any(abs(j.rotation(t)[1]) > 0 for t in times)
+               for j in system.joints)
 
 
 def _retry_with_cuts(run, n_done, dt, max_cuts, stats):

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import integrators, joints, stiffening
+from . import integrators, joints, stiffening, validity
 from .equations import rhs
 from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
 from .options import ModalOptions
@@ -210,6 +210,7 @@ class ModalResult:
     t_fail: float | None = None
     metadata: dict = field(default_factory=dict)
     snapshots: dict | None = None
+    validity: str = "valid"             # or which stated limit was first exceeded, when (validity.py)
 
     @property
     def ok(self) -> bool:
@@ -257,6 +258,12 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, w, shapes_of):
         strains.append(eps)
         stations.append(x)
     return positions, strains, stations
+
+
+def _conserves_energy(system: System) -> bool:
+    """No clamp turned by a prescribed motion and no load still ramping: E_total must then stay."""
+    turned = any(isinstance(j, Clamp) and j.rotation.code() != 0 for j in system.joints)
+    return not turned and all(ld.ramp_time == 0.0 for ld in system.loads)
 
 
 def _without_round_off_twins(instants, duration):
@@ -309,7 +316,11 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     landings = _without_round_off_twins(wanted + [duration], duration)
     # without a progress callback there is nothing to pause for (a compiled call costs its arguments' typing)
     reports = list(duration * np.arange(1, chunks + 1) / chunks) if progress is not None else []
-    pauses = _without_round_off_twins(reports + landings, duration)
+    checks = list(duration * np.arange(1, validity.CHECKS + 1) / validity.CHECKS)
+    pauses = _without_round_off_twins(reports + checks + landings, duration)
+    names = column_names(len(system.beams), probes)
+    monitor = validity.Monitor(names, [bm.length for bm in system.beams], shapes_of, _conserves_energy(system))
+    invalid = False
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     stopped = False
     for t_pause in pauses:
@@ -328,6 +339,12 @@ def simulate(system: System, duration: float, output_interval: float, options: M
                 progress(t, duration)
             except StopIteration:
                 stopped = t < duration
+        monitor.rows(t_samples[:i_sample], rows)
+        if i_sample:
+            monitor.state(t_samples[i_sample - 1], arrays.sample_work.p)
+        if monitor.first is not None and opts.on_invalid == "stop":
+            invalid = True
+            break
         if status != integrators.OK:
             break
         due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
@@ -341,7 +358,6 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         if stopped:
             break
     wall = time.perf_counter() - wall0
-    names = column_names(len(system.beams), probes)
     kept = rows[:i_sample]
     series = {name: kept[:, k].copy() for k, name in enumerate(names)}
     series["E_numerical"] = np.zeros(i_sample)
@@ -350,10 +366,10 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         t=t_samples[:i_sample].copy(), series=series,
         stats={"wall_time": wall, "steps": int(stats[0]), "rejected_steps": int(stats[1]),
                "rhs_evaluations": int(stats[2]), "wall_per_simulated_second": wall / max(t, 1e-300)},
-        status=(integrators.STATUS_TEXT[status] if status != integrators.OK
+        status=(f"stopped: {monitor.text}" if invalid else integrators.STATUS_TEXT[status] if status != integrators.OK
                 else f"stopped at t = {t:.6g} s by the caller" if stopped else "ok"),
-        t_fail=float(t) if status != integrators.OK or stopped else None,
-        metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes),
+        t_fail=float(t) if status != integrators.OK or stopped or invalid else None, validity=monitor.text,
+        metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes), "validity": monitor.text,
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
                   "E_grav datum": "global origin", "E_numerical": "not tracked (0): explicit Runge-Kutta has no designed dissipation; "
                                                    "RK4 damps unresolved axial vibration, ~1e-12 J in the paper's runs"})

@@ -83,6 +83,10 @@ SPECS: dict[str, OptionSpec] = {
                            minimum=0.0, maximum=1e3),
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
                                     kind=int, minimum=8, maximum=1000),
+    "on_invalid": OptionSpec(
+        "flag", "what a run does when it leaves the model's validity (modal_model/validity.py: deformation, "
+        "rotation, axial and plastic strain, energy balance, each against a stated limit): 'flag' records the "
+        "first violation and goes on, 'stop' ends the run there", ("flag", "stop")),
     "quasi_static_iterations": OptionSpec(
         1, "fixed-point passes per evaluation that solve the quasi-static axial equilibrium, from the last accepted "
         "step", kind=int, minimum=1, maximum=50),
@@ -106,6 +110,7 @@ class ModalOptions:
     max_step: float = SPECS["max_step"].default
     quadrature_points: int = SPECS["quadrature_points"].default
     quasi_static_iterations: int = SPECS["quasi_static_iterations"].default
+    on_invalid: str = SPECS["on_invalid"].default
 
     def __post_init__(self):
         for f in fields(self):

@@ -45,8 +45,10 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)") -> bytes:
-    """Both models' series; ``marks`` are instants to draw as thin vertical lines (e.g. the paper's)."""
+def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)",
+            invalid_from: float | None = None) -> bytes:
+    """Both models' series; ``marks`` are instants to draw as thin vertical lines (e.g. the paper's);
+    after ``invalid_from`` (a model left its validity) the axes are shaded."""
     fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
     if x_fe is not None:
         ax.plot(t_fe, x_fe, **FE_STYLE)
@@ -56,6 +58,8 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
     for m in marks:
         if m <= t_end:
             ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
+    if invalid_from is not None and invalid_from < t_end:
+        ax.axvspan(invalid_from, t_end, color="tab:orange", alpha=0.15, lw=0, label="beyond a model's validity")
     ax.set(xlabel=xlabel, ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)

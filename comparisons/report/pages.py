@@ -64,6 +64,10 @@ def _status(c: compare.Comparison) -> str:
         else:
             out.append(f'<span class="fail">{MODEL_TITLES[name]}: stopped at {reached} '
                        f"({html.esc(r.status)}); what it computed is compared</span>")
+    for name, r in (("modal", c.modal), ("fem", c.fem)):
+        if r.validity != "valid":
+            out.append(f'<span class="warn">{MODEL_TITLES[name]}: {html.esc(r.validity)}; the figures shade what '
+                       "follows</span>")
     return "<p>" + " · ".join(out) + f"</p><p>Common grid: {html.esc(c.grid)}.</p>"
 
 
@@ -150,6 +154,12 @@ def _load_paths(c: compare.Comparison) -> str:
     return "".join(out)
 
 
+def _invalid_from(c: compare.Comparison) -> float | None:
+    """The first instant at which either model left its validity, or None."""
+    times = [t for t in (c.modal.invalid_from, c.fem.invalid_from) if t is not None]
+    return min(times) if times else None
+
+
 def _series_figures(c: compare.Comparison) -> str:
     n = len(c.scene.beams)
     axis = "step fraction (load factor)" if c.scene.analysis.static else "t (s)"
@@ -160,7 +170,8 @@ def _series_figures(c: compare.Comparison) -> str:
             out.append(f"<p>{html.esc(title)}: zero throughout in both models (the section stays elastic).</p>")
             continue
         out.append(html.image(figures.overlay(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col],
-                                              title, unit, xlabel=axis), f"{col}: modal and FE"))
+                                              title, unit, xlabel=axis, invalid_from=_invalid_from(c)),
+                              f"{col}: modal and FE"))
         t, x_ref, x_mod, _ = metrics.on_common_grid(c.fem.t, c.fem.series[col], c.modal.t, c.modal.series[col])
         peak = float(np.max(np.abs(x_ref))) if len(x_ref) else 0.0
         out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak, xlabel=axis),

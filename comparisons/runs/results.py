@@ -3,7 +3,7 @@
 Layout (format version 2):
     /            attrs: format, format_version, model, version, code_sha256 (the source of the models
                  and the harness), analysis, scene, scene_path, title, scene_sha256, duration,
-                 output_interval, status, t_fail, attrs_sha256
+                 output_interval, status, t_fail, validity, attrs_sha256
     /scene.toml  the scene file's text, as run (UTF-8 bytes, uint8)
     /options     attrs: the model's option values (JSON in attr "json" too)
     /stats       attrs: wall_time, steps, rhs or Newton counts, ...
@@ -152,7 +152,7 @@ def _attrs_digest(f: h5py.File) -> str:
 
 def write_result(path, *, model: str, scene, t, series: dict, options: dict, stats: dict, metadata: dict,
                  status: str = "ok", t_fail=None, snapshots: dict | None = None,
-                 analysis: str = "dynamic") -> Path:
+                 analysis: str = "dynamic", validity: str = "valid") -> Path:
     """Write a whole result file at ``path``; when two runs write the same path, the later wins whole."""
     if analysis not in ANALYSES:
         raise ValueError(f"unknown analysis {analysis!r}; one of {', '.join(ANALYSES)}")
@@ -169,7 +169,7 @@ def write_result(path, *, model: str, scene, t, series: dict, options: dict, sta
                            code_sha256=code_sha256(),
                            analysis=analysis, scene=scene.name, scene_path=str(scene.path), title=scene.title,
                            scene_sha256=scene_sha256(scene.text), duration=float(scene.duration),
-                           output_interval=float(scene.output_interval), status=status,
+                           output_interval=float(scene.output_interval), status=status, validity=validity,
                            t_fail=np.nan if t_fail is None else float(t_fail))
             root = _Checksummed(f)
             root.create_dataset("scene.toml", np.frombuffer(scene.text.encode(), dtype=np.uint8))
@@ -244,6 +244,18 @@ class Result:
     @property
     def analysis(self) -> str:
         return self.attrs.get("analysis", "dynamic")
+
+    @property
+    def validity(self) -> str:
+        """"valid", or which of the model's stated validity limits was first exceeded, and when."""
+        return self.attrs.get("validity", "valid")
+
+    @property
+    def invalid_from(self) -> float | None:
+        text = self.validity
+        if not text.startswith("invalid from t = "):
+            return None
+        return float(text[len("invalid from t = "):].split(" ", 1)[0])
 
     @property
     def t_end(self) -> float:

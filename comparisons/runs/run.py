@@ -130,7 +130,8 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides):
     path = write_result(out, model=model, scene=scene, t=result.t,
                         series=series, options=options, stats=stats,
                         metadata=result.metadata, status=result.status, t_fail=result.t_fail,
-                        snapshots=shapes, analysis=scene.analysis.type)
+                        snapshots=shapes, analysis=scene.analysis.type,
+                        validity=getattr(result, "validity", "valid"))
     if model == "fem" and getattr(result, "snapshots", None):
         from fem_reference import write_xdmf
         # frames 10 ms apart are plenty to watch in ParaView and cost a tenth of writing every sample

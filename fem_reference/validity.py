@@ -1,0 +1,34 @@
+"""Where the FE reference's own assumptions stop holding, checked on what a run recorded.
+
+The corotational elements allow any rotation but assume small strains in their fibres; the
+generalised-alpha scheme dissipates, by design, only what the unresolved high frequencies carry.
+Each check has a stated limit; the first one exceeded is reported with its time, quantity and
+value. (Newton failures stop the run already, with their own status.)
+"""
+from __future__ import annotations
+
+import numpy as np
+
+PLASTIC_STRAIN = 0.05      # probe-fibre plastic strain (small strain)
+DISSIPATION = 0.05         # the integrator's dissipation / energy exchanged, where no load or clamp does work
+
+
+def first_violation(t, series: dict, conserving: bool) -> str:
+    """"valid", or "invalid from t = ... s: <quantity> = <value> exceeds its limit <limit>"."""
+    found = []
+    for name, x in series.items():
+        if name.startswith("eps_p_"):
+            bad = np.flatnonzero(~(np.abs(x) <= PLASTIC_STRAIN))
+            if bad.size:
+                found.append((t[bad[0]], f"|{name}|", abs(x[bad[0]]), PLASTIC_STRAIN))
+    if conserving and "E_numerical" in series and "E_grav" in series:
+        exchanged = np.maximum.accumulate(np.abs(series["E_grav"] - series["E_grav"][0]))
+        judged = exchanged >= 0.1 * max(exchanged.max(), 1e-300)
+        ratio = np.where(judged, np.abs(series["E_numerical"]) / np.maximum(exchanged, 1e-300), 0.0)
+        bad = np.flatnonzero(~(ratio <= DISSIPATION))
+        if bad.size:
+            found.append((t[bad[0]], "numerical dissipation / energy exchanged", ratio[bad[0]], DISSIPATION))
+    if not found:
+        return "valid"
+    time, quantity, value, limit = min(found, key=lambda f: f[0])
+    return f"invalid from t = {time:.6g} s: {quantity} = {value:.4g} exceeds its limit {limit:.3g}"

@@ -1,0 +1,106 @@
+"""Where the modal model stops being valid, watched while it runs.
+
+The model is a small-deformation floating-frame model with small strains: its modal deformation
+must stay small against the beam's length, its deformation's section rotation small, its axial and
+plastic strains within small strains, and (where the energy is conserved) its energy balance closed.
+Each check has a stated limit; the first one exceeded is recorded with its time, quantity and value.
+The rows are checked at every output sample; the deformation at the pauses of the run (the last
+sampled state), which come at least ``CHECKS`` times a run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+CHECKS = 50
+
+# the stated limits
+DEFLECTION = 0.1          # |transverse deformation| / l, anywhere along the beam (small deformation)
+ROTATION = 0.3            # rad, the deformation's section rotation against the frame
+AXIAL_STRAIN = 0.01       # centre-line strain of the axial modes (small strain)
+PLASTIC_STRAIN = 0.05     # fibre plastic strain (small strain)
+ENERGY = 0.01             # |E_total - E_total(0)| / energy exchanged, where energy is conserved
+STATIONS = np.linspace(0.0, 1.0, 21)[1:]      # fractions of l where the deformation is checked
+
+
+@dataclass
+class Violation:
+    t: float
+    quantity: str
+    value: float
+    limit: float
+
+    def text(self) -> str:
+        return (f"invalid from t = {self.t:.6g} s: {self.quantity} = {self.value:.4g} exceeds its limit "
+                f"{self.limit:.3g}")
+
+
+class Monitor:
+    """The first violation of a run, from its rows and its sampled states."""
+
+    def __init__(self, names: list[str], lengths, shapes, energy_conserved: bool):
+        self.names = names
+        self.lengths = np.asarray(lengths, float)
+        self.shapes = shapes
+        self.energy_conserved = energy_conserved
+        self.first: Violation | None = None
+        self.checked = 0
+        self.stations = [shape(STATIONS * shape.length) for shape in shapes]
+        beams = len(lengths)
+        self.deflection_columns = [(k, int(n.rpartition("_")[2]) - 1) for k, n in enumerate(names)
+                                   if n.startswith("w_") and n.rpartition("_")[2].isdigit()
+                                   and int(n.rpartition("_")[2]) <= beams]
+        self.plastic_columns = [k for k, n in enumerate(names) if n.startswith("eps_p_")]
+        self.energy_columns = [k for k, n in enumerate(names) if n in ("E_kin", "E_grav", "E_elastic", "E_plastic",
+                                                                       "E_load")]
+        self.grav = names.index("E_grav") if "E_grav" in names else None
+
+    def _note(self, t, quantity, value, limit):
+        if self.first is None or t < self.first.t:
+            self.first = Violation(float(t), quantity, float(value), limit)
+
+    def rows(self, t, rows):
+        """Check the samples not yet checked (rows[:len(t)] are filled)."""
+        new = slice(self.checked, len(t))
+        if new.start >= new.stop:
+            return
+        tt, block = t[new], rows[new]
+        for k, b in self.deflection_columns:
+            self._first_over(tt, np.abs(block[:, k]) / self.lengths[b], DEFLECTION, f"|{self.names[k]}| / l")
+        for k in self.plastic_columns:
+            self._first_over(tt, np.abs(block[:, k]), PLASTIC_STRAIN, f"|{self.names[k]}|")
+        if self.energy_conserved and self.energy_columns:
+            total = rows[:len(t), self.energy_columns].sum(axis=1)
+            drift = np.abs(total - total[0])
+            exchanged = np.maximum.accumulate(np.abs(rows[:len(t), self.grav] - rows[0, self.grav])) \
+                if self.grav is not None else np.zeros(len(t))
+            scale = np.maximum(exchanged, 1e-3 * np.max(exchanged) + 1e-300)
+            # judged once a tenth of the run's exchange has happened: before that the ratio is noise
+            judged = exchanged >= 0.1 * np.max(exchanged)
+            ratio = np.where(judged, drift / scale, 0.0)[new]
+            self._first_over(tt, ratio, ENERGY, "energy balance residual / energy exchanged")
+        self.checked = len(t)
+
+    def _first_over(self, tt, values, limit, quantity):
+        bad = np.flatnonzero(~(values <= limit))          # NaN counts as exceeded
+        if bad.size:
+            i = bad[0]
+            self._note(tt[i], quantity, values[i], limit)
+
+    def state(self, t, p):
+        """Check the deformation of each beam's modal coordinates p[b] (sampled at time t)."""
+        for b, (_, dphi1, phi2, dphi2, _) in enumerate(self.stations):
+            q = p[b]
+            self._check(t, np.max(np.abs(phi2 @ q)) / self.lengths[b], DEFLECTION,
+                        "largest transverse deformation / l")
+            self._check(t, np.max(np.abs(dphi2 @ q)), ROTATION, "largest deformation rotation (rad)")
+            self._check(t, np.max(np.abs(dphi1 @ q)), AXIAL_STRAIN, "largest axial strain")
+
+    def _check(self, t, value, limit, quantity):
+        if not value <= limit:
+            self._note(t, quantity, value, limit)
+
+    @property
+    def text(self) -> str:
+        return "valid" if self.first is None else self.first.text()

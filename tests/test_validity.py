@@ -1,0 +1,75 @@
+"""Each model knows where it stops being valid: Kane's spin-up beam with a zero-order model diverges
+and is flagged long before its deflection reaches the beam's length, while the first-order model stays
+valid and agrees with the FE reference; massive plasticity takes the fibres past small strains."""
+import numpy as np
+import pytest
+
+from comparisons.cli import main
+from comparisons.runs.results import read_result
+from comparisons.runs.run import RUNNERS
+from comparisons.scenes.reader import BUNDLED, load_scene, parse_scene
+
+KANE = BUNDLED / "hard" / "kane_spin_up_6.toml"
+OMEGA, RAMP = 6.0, 15.0
+
+
+def hub_angle(t):
+    return np.where(t <= RAMP, OMEGA / RAMP * (t**2 / 2 + (RAMP / (2 * np.pi))**2 * (np.cos(2 * np.pi * t / RAMP) - 1)),
+                    OMEGA * (t - RAMP / 2))
+
+
+def tip_deflection(res):
+    """The tip's deflection in the hub frame, from its global position and the hub angle."""
+    th = hub_angle(np.asarray(res.t))
+    return -res.series["x_tip_1"] * np.sin(th) + res.series["y_tip_1"] * np.cos(th)
+
+
+def kane(stiffening="first-order", on_invalid="flag"):
+    text = KANE.read_text().replace('stiffening = "first-order"', f'stiffening = "{stiffening}"\non_invalid = "{on_invalid}"')
+    return parse_scene(text, KANE)
+
+
+def test_the_zero_order_spin_up_is_flagged_before_its_deflection_reaches_the_length():
+    res = RUNNERS["modal"](kane("none"))
+    assert res.validity.startswith("invalid from t = ")
+    t_invalid = float(res.validity.split()[4])
+    d = np.abs(tip_deflection(res))
+    reaches_length = res.t[np.argmax(d >= 8.0)]
+    assert d.max() >= 8.0 and t_invalid < reaches_length - 0.5, (t_invalid, reaches_length)
+
+
+def test_the_first_order_spin_up_stays_valid_and_agrees_with_the_reference():
+    """Kane's result: the tip swings back to about -0.75 m in the hub frame during the spin-up and
+    returns near zero after it; the first-order modal model and the FE reference agree to 2 %."""
+    scene = kane()
+    modal, fem = RUNNERS["modal"](scene), RUNNERS["fem"](scene)
+    assert modal.validity == "valid" and fem.validity == "valid"
+    dm, df = tip_deflection(modal), tip_deflection(fem)
+    assert -0.8 < df.min() < -0.7 and abs(df[-1]) < 0.05
+    assert np.abs(dm - df).max() < 0.02 * np.abs(df).max()
+
+
+def test_stop_ends_the_run_at_the_violation_and_keeps_what_came_before():
+    flagged = RUNNERS["modal"](kane("none"))
+    stopped = RUNNERS["modal"](kane("none", "stop"))
+    t_invalid = float(flagged.validity.split()[4])
+    assert stopped.status == f"stopped: {flagged.validity}"
+    assert t_invalid <= stopped.t[-1] <= t_invalid + 20.0 / 50 + 1e-9          # at the next check
+    n = len(stopped.t)
+    np.testing.assert_array_equal(stopped.series["w_mid_1"], flagged.series["w_mid_1"][:n])
+
+
+def test_massive_plasticity_takes_the_fe_fibres_past_small_strains(tmp_path, capsys):
+    """A hundredth of the paper's yield stress: the pendulum collapses into a plastic hinge. Both
+    models say when they left their validity; the result file and the command say it too."""
+    text = (BUNDLED / "paper_single_epp.toml").read_text().replace("yield_stress = 5.0e6", "yield_stress = 5.0e4")
+    text = text.replace("elements_per_beam = 40\ndt = 2.5e-5", 'resolution = "default"')
+    path = tmp_path / "collapse.toml"
+    path.write_text(text)
+    fem = RUNNERS["fem"](load_scene(path))
+    assert fem.validity.startswith("invalid from t = ") and "eps_p" in fem.validity
+    out = tmp_path / "m.h5"
+    main(["run", str(path), "--model", "modal", "--out", str(out), "--quiet"])
+    res = read_result(out)
+    assert res.validity.startswith("invalid from t = ") and res.invalid_from < 0.5
+    assert f"the modal model is {res.validity}" in capsys.readouterr().err
