@@ -120,9 +120,14 @@ def _compare(args) -> int:
 
 def _report(args) -> int:
     from .report import pipeline as report
-    from .scenes.reader import bundled_scenes
+    from .scenes.reader import bundled_scenes, hard_scenes
 
-    paths = args.scenes or list(bundled_scenes())
+    if args.hard and args.scenes:
+        print("beamval report: --hard reports the bundled hard cases; give no scenes with it", file=sys.stderr)
+        return 2
+    paths = list(hard_scenes()) if args.hard else args.scenes or list(bundled_scenes())
+    if args.hard and args.out == "reports":
+        args.out = "reports-hard"
     try:
         made = report.build(paths, out_dir=args.out, jobs=args.jobs, progress=not args.quiet, force=args.force)
     except report.ReportError as e:
@@ -260,8 +265,8 @@ def _bless(args) -> int:
 
 
 def _scenes(args) -> int:
-    from .scenes.reader import bundled_scenes
-    scenes = {name: load_scene(path) for name, path in bundled_scenes().items()}
+    from .scenes.reader import bundled_scenes, hard_scenes
+    scenes = {name: load_scene(path) for name, path in {**bundled_scenes(), **hard_scenes()}.items()}
     width = max(map(len, scenes))
     for name, scene in scenes.items():
         kind = "static" if scene.analysis.static else f"{scene.duration:g} s"
@@ -310,6 +315,8 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("scenes", nargs="*", help="scene TOML files or bundled scene names (default: every bundled scene)")
     rp.add_argument("--out", default="reports", help="report folder (default reports)")
     rp.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
+    rp.add_argument("--hard", action="store_true", help="the hard cases (beamval scenes lists them) instead, into "
+                                                        "reports-hard/ unless --out says otherwise")
     rp.add_argument("--quiet", action="store_true", help="no progress bar")
     rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
                                                           "with warnings")

@@ -60,7 +60,9 @@ def test_a_bundled_scene_is_found_by_name(tmp_path, monkeypatch, capsys):
         load_scene("paper_single_ep")
     assert main(["scenes"]) == 0
     listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()[:-1]]
-    assert listed == list(bundled_scenes()) and "paper_double_epp" in listed
+    from comparisons.scenes.reader import hard_scenes
+    assert listed == list(bundled_scenes()) + list(hard_scenes()) and "paper_double_epp" in listed
+    assert "hard/kane_spin_up_6" in listed and load_scene("hard/kane_spin_up_6").duration == 20.0
 
 
 @pytest.mark.slow
@@ -74,5 +76,6 @@ def test_the_wheel_ships_the_bundled_scenes(tmp_path):
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
                     str(tmp_path), str(root)], check=True, capture_output=True)
     wheel, = tmp_path.glob("beamval-*.whl")
-    shipped = {Path(n).name for n in zipfile.ZipFile(wheel).namelist() if n.startswith("comparisons/scenes/")}
-    assert shipped == {p.name for p in SCENES.glob("*.toml")} and len(shipped) >= 5
+    shipped = {n for n in zipfile.ZipFile(wheel).namelist() if n.startswith("comparisons/scenes/bundled/")}
+    assert shipped == {f"comparisons/scenes/bundled/{p.relative_to(SCENES)}" for p in SCENES.rglob("*.toml")}
+    assert len(shipped) >= 15

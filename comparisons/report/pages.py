@@ -274,10 +274,42 @@ def _pair_figures(pages: list[ScenePage]) -> str:
     return "".join(out)
 
 
+def hard_cases_html(pages: list[ScenePage]) -> str:
+    """Each hard case: each model's status and validity, and its residual bounds (the scene's energy
+    acceptance keys) against what was measured."""
+    rows, classes = [], []
+    for p in pages:
+        c = p.comparison
+        if c is None:
+            rows.append([html.link(p.file, p.scene.title), "failed", p.problem, "", "", ""])
+            classes.append("fail")
+            continue
+        runs = [f"{r.status}; {r.validity}" for r in (c.modal, c.fem)]
+        bounds = []
+        lookup = {r["quantity"]: r for r in compare.energy_rows(c.energy)} if c.energy else {}
+        for key, limit in p.scene.acceptance.items():
+            q, m = split_acceptance_key(key)
+            if q == "energy":
+                value = lookup.get("energy", {}).get(m)
+                bounds.append(f"{m} {value:.3g} ≤ {limit:.3g}" if value is not None else f"{m}: not computed")
+        met = c.passed and all(r.status == "ok" for r in (c.modal, c.fem))
+        rows.append([html.link(p.file, p.scene.title), runs[0], runs[1], "; ".join(bounds) or "none stated",
+                     "met" if met else "not met", "valid" if all(r.validity == "valid" for r in (c.modal, c.fem))
+                     else "flagged"])
+        classes.append("pass" if met else "fail")
+    return html.table(["case", "modal: status; validity", "FE: status; validity", "residual bounds",
+                       "bounds", "validity"], rows, classes, text_columns=6)
+
+
 def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy: str = "") -> str:
     parts = ["<h1>Validation report: modal model against the FE reference</h1>",
              f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
-             "the metric table, the runs and the scene file.</p>", "<h2>Scenes</h2>"]
+             "the metric table, the runs and the scene file.</p>"]
+    hard = [p for p in pages if Path(p.scene.path).parent.name == "hard"]
+    if hard:
+        parts.append("<h2>Hard cases</h2><p>Each scene's comment says what must hold and why; a model that leaves "
+                     "its validity says when, and its page shades what follows.</p>" + hard_cases_html(hard))
+    parts.append("<h2>Scenes</h2>")
     rows, classes = [], []
     for p in pages:
         c = p.comparison

@@ -392,12 +392,17 @@ def bundled_scenes() -> dict[str, Path]:
     return {p.stem: p for p in sorted(BUNDLED.glob("*.toml"))}
 
 
+def hard_scenes() -> dict[str, Path]:
+    """The hard cases that ship with the package, by name ("hard/<file name without .toml>")."""
+    return {f"hard/{p.stem}": p for p in sorted((BUNDLED / "hard").glob("*.toml"))}
+
+
 def scene_file(name_or_path) -> Path:
     """A scene file's path: the path itself if it names a file, else the bundled scene of that name."""
     path = Path(name_or_path)
-    if path.exists() or path.suffix == ".toml" or len(path.parts) > 1:
+    if path.exists() or path.suffix == ".toml":
         return path
-    return bundled_scenes().get(str(name_or_path), path)
+    return {**bundled_scenes(), **hard_scenes()}.get(str(name_or_path), path)
 
 
 def load_scene(path) -> Scene:
@@ -405,7 +410,7 @@ def load_scene(path) -> Scene:
     path = scene_file(path)
     if not path.exists():
         raise SceneError(path, "(file)", "no such file, and no bundled scene has that name; the bundled ones are "
-                                         + ", ".join(bundled_scenes()))
+                                         + ", ".join(bundled_scenes()) + ", and the hard cases hard/...")
     try:
         raw = path.read_bytes()
     except OSError as e:

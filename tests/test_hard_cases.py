@@ -1,0 +1,49 @@
+"""The hard cases that are cheap enough for every test run: what each scene's comment says must hold.
+(The others run in `beamval report --hard`; Kane's beam is in test_validity.py.)"""
+import numpy as np
+import pytest
+
+from comparisons.metrics.compare import compare_results
+from comparisons.runs.run import RUNNERS
+from comparisons.scenes.reader import hard_scenes, load_scene
+
+
+def both(name):
+    scene = load_scene(name)
+    return scene, RUNNERS["modal"](scene), RUNNERS["fem"](scene)
+
+
+def test_every_hard_case_loads_and_says_what_must_hold():
+    cases = hard_scenes()
+    assert len(cases) >= 15
+    for name, path in cases.items():
+        load_scene(name)
+        assert "What must hold" in path.read_text(), name
+
+
+def test_a_looping_pendulum_tracks_its_angle_through_several_turns():
+    scene, modal, fem = both("hard/single_revolutions")
+    for r in (modal, fem):
+        assert r.status == "ok" and r.validity == "valid"
+        theta = r.series["theta_1"]
+        assert np.abs(np.diff(theta)).max() < 0.1              # 12 rad/s x 1 ms: no jump of 2 pi
+        assert theta.max() - theta.min() > 3 * 2 * np.pi
+    c = compare_results(scene, modal, fem)
+    assert c.row("theta_1")["max_rel"] < 0.01
+    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
+
+
+def test_a_five_beam_chain_runs_valid_and_the_models_agree_on_the_inner_beams():
+    scene, modal, fem = both("hard/chain_5")
+    assert all(r.status == "ok" and r.validity == "valid" for r in (modal, fem))
+    c = compare_results(scene, modal, fem)
+    assert c.row("theta_1")["max_rel"] < 0.02 and c.row("theta_2")["max_rel"] < 0.05
+    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
+
+
+def test_a_beam_yields_at_its_root_under_a_prescribed_spin_up():
+    _, modal, fem = both("hard/spin_up_epp")
+    assert all(r.status == "ok" and r.validity == "valid" for r in (modal, fem))
+    root = {m: np.abs(r.series["eps_p_top_at_0.05_1"]).max() for m, r in (("modal", modal), ("fem", fem))}
+    assert root["fem"] > 1e-6 and abs(root["modal"] / root["fem"] - 1) < 0.15, root
+    assert np.abs(fem.series["eps_p_top_1"]).max() == 0.0     # the midspan stays elastic
