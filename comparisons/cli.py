@@ -228,7 +228,7 @@ def _regress(args) -> int:
     if args.scenes:
         pairs = [(name, m) for name in args.scenes for m in MODELS]
     else:
-        pairs = sorted(tuple(p.name[:-3].rsplit(".", 1)) for p in folder.glob("*.h5"))
+        pairs = sorted((baselines.scene_of(p), p.name.rsplit(".", 2)[1]) for p in folder.glob("*.h5"))
         if not pairs:
             print(f"beamval regress: no baselines in {folder}; make them with beamval bless SCENE", file=sys.stderr)
             return 2
@@ -236,7 +236,7 @@ def _regress(args) -> int:
     for name, model in pairs:
         moved, same_scene = baselines.regress(name, model, folder)
         note = "" if same_scene else " (the scene's text differs from the baseline's)"
-        label = Path(name).stem
+        label = baselines.key_of(name)
         if moved:
             failed += 1
             print(f"FAIL {label} [{model}]{note}:")
@@ -255,10 +255,10 @@ def _bless(args) -> int:
     from .runs import baselines
     for name in args.scenes:
         for model in MODELS:
-            existed = baselines.path_of(args.baselines, load_scene(name).name, model).exists()
+            existed = baselines.path_of(args.baselines, name, model).exists()
             new, changes = baselines.bless(name, model, args.baselines)
             state = "what changed:" if changes else "unchanged" if existed else "new"
-            print(f"blessed {baselines.path_of(args.baselines, new.scene_name, model)}: {state}")
+            print(f"blessed {baselines.path_of(args.baselines, name, model)}: {state}")
             for c in changes:
                 print(f"  {c}")
     return 0

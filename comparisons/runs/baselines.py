@@ -25,7 +25,7 @@ import h5py
 import numpy as np
 
 from ..quantities import beam_columns
-from ..scenes.reader import Scene, load_scene
+from ..scenes.reader import Scene, bundled_scenes, hard_scenes, load_scene
 from .results import ResultError, code_sha256, scene_sha256
 
 DEFAULT = Path(__file__).resolve().parent.parent.parent / "tests" / "baselines"
@@ -92,8 +92,18 @@ class Baseline:
     derivation: dict                # column -> {"build_difference", "peak"}
 
 
-def path_of(folder, scene_name: str, model: str) -> Path:
-    return Path(folder) / f"{scene_name}.{model}.h5"
+def key_of(scene_arg: str) -> str:
+    """A baseline's name: a bundled scene's name ("hard/chain_5"), or a scene file's stem."""
+    return scene_arg if scene_arg in {**bundled_scenes(), **hard_scenes()} else Path(scene_arg).stem
+
+
+def path_of(folder, scene_arg: str, model: str) -> Path:
+    return Path(folder) / f"{key_of(scene_arg).replace('/', '--')}.{model}.h5"
+
+
+def scene_of(path) -> str:
+    """The bundled scene name a baseline file is of (the inverse of path_of)."""
+    return Path(path).name.rsplit(".", 2)[0].replace("--", "/")
 
 
 def write(b: Baseline, folder) -> Path:
@@ -140,9 +150,9 @@ def bless(scene_name: str, model: str, folder=DEFAULT) -> tuple[Baseline, list[s
         diff = float(np.max(np.abs(x[:, k] - other[:, k])))
         tolerance[c] = SAFETY * max(diff, ROUND_OFF * peak, 1e-300)
         derivation[c] = {"build_difference": diff, "peak": peak}
-    new = Baseline(scene.name, model, scene.text, t, cols, x, tolerance, derivation)
+    new = Baseline(key_of(scene_name), model, scene.text, t, cols, x, tolerance, derivation)
     changes = []
-    old_path = path_of(folder, scene.name, model)
+    old_path = path_of(folder, scene_name, model)
     if old_path.exists():
         old = read(old_path)
         changes = [s.describe() for s in shifts(old, new.t, new.samples, new.columns)]
@@ -187,7 +197,7 @@ def shifts(base: Baseline, t, samples, cols, all_columns: bool = True) -> list[S
 def regress(scene_name: str, model: str, folder=DEFAULT) -> tuple[list[Shift], bool]:
     """The columns of the scene as it is now that moved beyond their baseline's tolerance, and
     whether the scene's text is the one the baseline was made from."""
-    path = path_of(folder, Path(scene_name).stem, model)
+    path = path_of(folder, scene_name, model)
     if not path.exists():
         raise ResultError(path, f"no baseline; make one with: beamval bless {scene_name}")
     base = read(path)
