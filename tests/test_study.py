@@ -134,3 +134,14 @@ def test_a_quantity_the_reference_does_not_resolve_is_judged_against_no_target(f
     shaky = replace(st, floor={**st.floor, "w_mid_1": 0.05})
     assert shaky.unresolved == ["w_mid_1"] and shaky.cheapest("w_mid_1", "rms_rel", 0.5) is None
     assert any("not converged" in f and "midspan deflection" in f for f in findings(shaky))
+
+
+def test_the_study_page_loads_offline_in_a_browser(first):
+    browser = pytest.importorskip("browser")
+    if browser.chromium_path() is None:
+        pytest.skip("Debian's chromium is not installed (.ci/run installs it)")
+    folder, _, _, st = first
+    check = browser.check_page(folder / "study.html", report_root=folder)
+    assert check.ok and not check.external_links, check.problems()
+    # an error-against-cost chart per main quantity, one against the modes, and figure 6
+    assert check.figures >= 3 + 1 + 1, check.figures
