@@ -18,6 +18,9 @@ import numpy as np  # noqa: E402
 
 from ..report import html  # noqa: E402
 from ..report.figures import FE_STYLE, MODAL_STYLE, label  # noqa: E402
+from ..metrics.compare import compare_results  # noqa: E402
+from ..runs.results import read_result  # noqa: E402
+from .design import Point  # noqa: E402
 from .study import PARETO_METRIC, TARGETS, Study, _finite  # noqa: E402
 
 COLOURS = {"modal": "tab:red", "fem": "black"}
@@ -102,19 +105,29 @@ def cheapest_table(study: Study) -> str:
 
 
 def convergence_table(study: Study) -> str:
-    """The FE levels (points that refine elements and step) against the reference, with the observed
-    order of each halving of the step."""
-    fem = sorted((r for r in study.rows if r["model"] == "fem" and "dt" in r), key=lambda r: -r["dt"])
-    if len(fem) < 2:
-        return "<p>The study holds fewer than two FE levels; run <code>beamval study fem</code> for them.</p>"
+    """The FE levels (points that refine elements and step together): each level's change from the
+    previous one, and the observed order of convergence from two successive changes,
+    p = log2(|x_k - x_(k-1)| / |x_(k+1) - x_k|), which needs no reference."""
+    fem = sorted((p for p in study.paths if isinstance(p, Point) and p.model == "fem" and "dt" in p.options),
+                 key=lambda p: -p.options["dt"])
+    if len(fem) < 3:
+        return "<p>The study holds fewer than three FE levels; run <code>beamval study fem</code> for them.</p>"
+    results = [read_result(study.paths[p]) for p in fem]
+    changes = {q: [] for q in main_quantities(study)}
+    for coarse, fine in zip(results, results[1:]):
+        rows = {r["quantity"]: r for r in compare_results(study.scene, coarse, fine).rows}
+        for q in changes:
+            changes[q].append(rows[q][PARETO_METRIC] if q in rows else math.nan)
     out_rows = []
-    for q in main_quantities(study):
-        errors = [r.get(f"{q}.{PARETO_METRIC}") for r in fem]
+    for q, d in changes.items():
         orders = [""] + [f"{math.log2(a / b):.2f}" if _finite(a) and _finite(b) and a > 0 and b > 0 else ""
-                         for a, b in zip(errors, errors[1:])]
-        out_rows.append([q] + [f"{e:.3g} (order {o})" if o else f"{e:.3g}" for e, o in zip(errors, orders)])
-    head = ["quantity"] + [f"{r.get('elements_per_beam')} el, dt {r['dt']:.3g}" for r in fem]
-    return html.table(head, out_rows, text_columns=len(head))
+                         for a, b in zip(d, d[1:])]
+        out_rows.append([q] + [f"{e:.3g}" + (f" (order {o})" if o else "") for e, o in zip(d, orders)])
+    head = ["quantity"] + [f"{p.options['elements_per_beam']} el, dt {p.options['dt']:.3g} against the level before"
+                           for p in fem[1:]]
+    return ("<p>RMS change / peak between successive levels; a second-order scheme halves it four times a "
+            "level. A change that does not fall says the quantity does not converge there.</p>"
+            + html.table(head, out_rows, text_columns=len(head)))
 
 
 def findings(study: Study) -> list[str]:
