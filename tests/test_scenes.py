@@ -54,7 +54,8 @@ def test_readme_documents_every_option_and_range():
 def test_a_bundled_scene_is_found_by_name(tmp_path, monkeypatch, capsys):
     from comparisons.cli import main
     from comparisons.scenes.reader import bundled_scenes
-    monkeypatch.chdir(tmp_path)                 # from any folder
+    monkeypatch.chdir(tmp_path)                 # from any folder, even one holding a folder of that name
+    (tmp_path / "paper_single_epp").mkdir()
     assert load_scene("paper_single_epp").text == (SCENES / "paper_single_epp.toml").read_text()
     with pytest.raises(SceneError, match="no bundled scene has that name; the bundled ones are cantilever"):
         load_scene("paper_single_ep")

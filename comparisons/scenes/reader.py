@@ -400,8 +400,9 @@ def hard_scenes() -> dict[str, Path]:
 def scene_file(name_or_path) -> Path:
     """A scene file's path: the path itself if it names a file, else the bundled scene of that name."""
     path = Path(name_or_path)
-    if path.exists() or path.suffix == ".toml":
+    if path.is_file() or path.suffix == ".toml":
         return path
+    # a folder of that name (say, a study's output) does not hide the bundled scene
     return {**bundled_scenes(), **hard_scenes()}.get(str(name_or_path), path)
 
 
