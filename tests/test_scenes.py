@@ -73,7 +73,7 @@ def test_the_wheel_ships_the_bundled_scenes(tmp_path):
     import subprocess
     import sys
     import zipfile
-    root = SCENES.parent.parent
+    root = Path(__file__).resolve().parent.parent
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
                     str(tmp_path), str(root)], check=True, capture_output=True)
     wheel, = tmp_path.glob("beamval-*.whl")
