@@ -47,3 +47,30 @@ def test_a_beam_yields_at_its_root_under_a_prescribed_spin_up():
     root = {m: np.abs(r.series["eps_p_top_at_0.05_1"]).max() for m, r in (("modal", modal), ("fem", fem))}
     assert root["fem"] > 1e-6 and abs(root["modal"] / root["fem"] - 1) < 0.15, root
     assert np.abs(fem.series["eps_p_top_1"]).max() == 0.0     # the midspan stays elastic
+
+
+def test_the_hinges_hold_exactly_in_both_models():
+    """Both models hold a hinge by construction (the modal model's minimal coordinates put the child's
+    origin on the parent's tip; the FE reference's child root shares the parent tip's translations):
+    the constraint residual of the five-beam chain is round-off, at every picture instant."""
+    from dataclasses import replace
+    from comparisons.runs import snapshots
+    scene = load_scene("hard/chain_5")
+    scene = replace(scene, duration=0.2, picture_times=(0.1, 0.2))
+    modal = snapshots.from_modal(RUNNERS["modal"](scene, snapshot_times=scene.picture_times))
+    fem = snapshots.from_fem(RUNNERS["fem"](scene), scene, scene.picture_times)
+    for shapes in (modal, fem):
+        for parent, child in zip(shapes["position"], shapes["position"][1:]):
+            gap = np.abs(np.asarray(child)[:, 0] - np.asarray(parent)[:, -1]).max()
+            assert gap < 1e-12, gap
+
+
+def test_many_modes_on_a_fine_grid_stay_within_their_step_bound():
+    """10 + 10 modes, 80 x 40 cells: RK4's stability (h omega <= 2.83) with the tenth axial mode's
+    frequency sets the steps; the scene's comment bounds the count between 1e5 and three times that.
+    Checked on the first 0.2 s (a tenth of the scene), which the bound scales with."""
+    from dataclasses import replace
+    scene = load_scene("hard/single_epp_many_modes")
+    res = RUNNERS["modal"](replace(scene, duration=0.2, picture_times=()))
+    assert res.status == "ok" and res.validity == "valid"
+    assert 1e4 <= res.stats["steps"] <= 3e4, res.stats
