@@ -1,7 +1,6 @@
 """The hard cases that are cheap enough for every test run: what each scene's comment says must hold.
 (The others run in `beamval report --hard`; Kane's beam is in test_validity.py.)"""
 import numpy as np
-import pytest
 
 from comparisons.metrics.compare import compare_results
 from comparisons.runs.run import RUNNERS
@@ -74,3 +73,25 @@ def test_many_modes_on_a_fine_grid_stay_within_their_step_bound():
     res = RUNNERS["modal"](replace(scene, duration=0.2, picture_times=()))
     assert res.status == "ok" and res.validity == "valid"
     assert 1e4 <= res.stats["steps"] <= 3e4, res.stats
+
+
+def test_a_turning_hub_page_shows_the_tip_in_the_hub_frame(tmp_path):
+    from comparisons.report import pipeline
+    scene = load_scene("hard/kane_spin_up_4")
+    short = tmp_path / "kane_short.toml"
+    short.write_text(scene.text.replace("duration = 20.0", "duration = 2.0"))
+    made = pipeline.build([str(short)], out_dir=tmp_path / "r", jobs=1, progress=False)
+    assert made.failed == []
+    assert "beam: tip in the hub frame" in (tmp_path / "r" / "kane_short.html").read_text()
+
+
+def test_steps_too_large_for_the_bending_vibration_still_swing_right():
+    """dt = 1 ms with rho_inf = 0.5: the generalised-alpha damping removes the unresolved bending
+    vibration, and the swing (the chord angle) stays within 1 % of peak of the default resolution."""
+    from dataclasses import replace
+    coarse_scene = load_scene("hard/fem_large_steps")
+    coarse = RUNNERS["fem"](coarse_scene)
+    fine = RUNNERS["fem"](replace(coarse_scene, fem={"resolution": "default"}))
+    assert coarse.status == "ok" and coarse.validity == "valid" and np.all(np.isfinite(coarse.series["w_mid_1"]))
+    peak = np.abs(fine.series["theta_1"]).max()
+    assert np.abs(coarse.series["theta_1"] - fine.series["theta_1"]).max() < 0.01 * peak

@@ -160,6 +160,27 @@ def _invalid_from(c: compare.Comparison) -> float | None:
     return min(times) if times else None
 
 
+def _hub_frame_tips(c: compare.Comparison) -> str:
+    """For a beam clamped to a turning hub (Kane's spin-up beam): its tip's deflection in the hub's
+    frame, from the tip's global position and the hub angle, both models on the same axes."""
+    from ..scenes.histories import rotation_history
+    out = []
+    for j in c.scene.joints:
+        if j.type != "clamp" or j.rotation.get("kind", "constant") == "constant":
+            continue
+        i = c.scene.beam_index(j.beam) + 1
+        hub = rotation_history(j.rotation)
+        curves = {}
+        for name, r in (("fem", c.fem), ("modal", c.modal)):
+            th = np.array([hub(t)[0] for t in r.t])
+            x, y = r.series[f"x_tip_{i}"] - j.at[0], r.series[f"y_tip_{i}"] - j.at[1]
+            curves[name] = (r.t, -x * np.sin(th) + y * np.cos(th))
+        out.append(html.image(figures.overlay(*curves["fem"], *curves["modal"],
+                                              f"tip deflection of {j.beam} in the hub frame", "m",
+                                              invalid_from=_invalid_from(c)), f"{j.beam}: tip in the hub frame"))
+    return "".join(out)
+
+
 def _series_figures(c: compare.Comparison) -> str:
     n = len(c.scene.beams)
     axis = "step fraction (load factor)" if c.scene.analysis.static else "t (s)"
@@ -176,6 +197,7 @@ def _series_figures(c: compare.Comparison) -> str:
         peak = float(np.max(np.abs(x_ref))) if len(x_ref) else 0.0
         out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak, xlabel=axis),
                               f"{col}: discrepancy"))
+    out.append(_hub_frame_tips(c))
     if n > 1 and not c.scene.analysis.static:
         title, unit = figures.label(f"alpha_{n}", n)
         out.append(html.image(figures.overlay(
