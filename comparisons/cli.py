@@ -11,7 +11,7 @@ from modal_model.options import OptionError
 
 from .runs import bench, results
 from .runs.run import MODELS, RunInterrupted, default_output, run_scene
-from .scenes.reader import SceneError, load_scene
+from .scenes.reader import FEM_RESOLUTIONS, SceneError, load_scene
 
 
 MAX_SECONDS = 1e4           # as a scene's duration
@@ -164,7 +164,6 @@ def at_least_one(text: str) -> int:
 
 
 def _study(args) -> int:
-    from .scenes.reader import FEM_RESOLUTIONS
     from .studies import answer, design
     from .studies.store import Store
     from .studies.study import run_study, write_outputs
@@ -176,10 +175,6 @@ def _study(args) -> int:
         preset, scene_arg = None, args.what[0]
     else:
         print("beamval study: give SCENE, or a preset and SCENE: modes SCENE | fem SCENE", file=sys.stderr)
-        return 2
-    if args.reference_resolution not in FEM_RESOLUTIONS:
-        print(f"beamval study: --reference-resolution {args.reference_resolution!r}: choose one of "
-              f"{', '.join(FEM_RESOLUTIONS)}", file=sys.stderr)
         return 2
     scene = load_scene(scene_arg)
     target = answer.parse_target(args.target) if args.target else None
@@ -331,8 +326,8 @@ def parser() -> argparse.ArgumentParser:
     ref = st.add_mutually_exclusive_group()
     ref.add_argument("--reference", metavar="FILE", help="an FE result file to judge against (default: the FE "
                                                          "reference at --reference-resolution)")
-    ref.add_argument("--reference-resolution", default="reference", metavar="NAME",
-                     help="the FE resolution of the reference: reference (default) or default")
+    ref.add_argument("--reference-resolution", default="reference", choices=FEM_RESOLUTIONS,
+                     help="the FE resolution of the reference (default: reference)")
     st.add_argument("--out", help="folder for study.csv and study.html (default results/study-<scene>)")
     st.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     st.add_argument("--scheduler", metavar="ADDRESS", help="run the points on this Dask distributed scheduler "

@@ -72,14 +72,6 @@ def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True, static: boo
     return cols + [f"{q}_{beam}" for q in TIP]
 
 
-def split_column(column: str) -> tuple[str, int]:
-    """("w_at_0.25", 1) for "w_at_0.25_1": the quantity and the beam number."""
-    quantity, _, index = column.rpartition("_")
-    if not quantity or not index.isdigit():
-        raise ValueError(f"{column!r} is not a per-beam column '<quantity>_<beam>'")
-    return quantity, int(index)
-
-
 def split_acceptance_key(key: str) -> tuple[str, str]:
     """("w_at_0.25_1", "max_rel") for "w_at_0.25_1.max_rel": split at the last dot, so that
     probe columns, whose names hold a dot, work. ValueError without a dot."""

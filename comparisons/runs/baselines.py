@@ -13,6 +13,7 @@ Fletcher-32 checksum, the column names, the scene text it was made from, and the
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import subprocess
@@ -66,15 +67,19 @@ np.save(sys.argv[3], x)
 """
 
 
-_OTHER_CACHE = tempfile.TemporaryDirectory(prefix="beamval-other-build-")   # one compile per bless command
+@functools.lru_cache(maxsize=1)
+def _other_build_folder() -> tempfile.TemporaryDirectory:
+    """One folder, and so one compile of the other build, per process (per bless command)."""
+    return tempfile.TemporaryDirectory(prefix="beamval-other-build-")
 
 
 def compute_other_build(scene_path: str, model: str) -> np.ndarray:
     """The same run compiled for a generic CPU at another optimisation level, in a process with a
     cache of its own."""
+    folder = _other_build_folder().name
     env = {**os.environ, "NUMBA_OPT": "1" if os.environ.get("NUMBA_OPT", "3") != "1" else "3",
-           "NUMBA_CPU_NAME": "generic", "NUMBA_CACHE_DIR": os.path.join(_OTHER_CACHE.name, "cache")}
-    out = os.path.join(_OTHER_CACHE.name, f"{model}.npy")
+           "NUMBA_CPU_NAME": "generic", "NUMBA_CACHE_DIR": os.path.join(folder, "cache")}
+    out = os.path.join(folder, f"{model}.npy")
     subprocess.run([sys.executable, "-c", _OTHER_BUILD, scene_path, model, out], check=True, env=env,
                    capture_output=True)
     return np.load(out)

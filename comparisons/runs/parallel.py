@@ -68,16 +68,20 @@ def _single_threaded_env() -> None:
 _WARM: set[str] = set()         # the models whose kernels this worker has called
 
 
-def _warm_up(scene, model: str):
-    """A worker's first call of a model loads its kernels from the cache (a few tenths of a second):
-    paid on two samples first, so that no run's own wall time counts it."""
+def _short_run(scene, model: str):
+    """The scene for two output samples: calls (and so compiles or loads) the model's kernels."""
     from dataclasses import replace
 
     from .run import RUNNERS
-    if model in _WARM or scene.analysis.static:
-        return
     RUNNERS[model](replace(scene, duration=2 * scene.output_interval, picture_times=()))
     _WARM.add(model)
+
+
+def _warm_up(scene, model: str):
+    """A worker's first call of a model loads its kernels from the cache (a few tenths of a second):
+    paid on a short run first, so that no run's own wall time counts it."""
+    if model not in _WARM and not scene.analysis.static:
+        _short_run(scene, model)
 
 
 def _run(task: Task, queue) -> Outcome:
@@ -112,16 +116,11 @@ def _compile(scene_paths: list[str], model: str) -> float:
     warm cache this costs about a second.
     """
     _single_threaded_env()
-    from dataclasses import replace
-
-    from .run import RUNNERS
     from ..scenes.reader import load_scene
 
     t0 = time.perf_counter()
     for path in scene_paths:
-        scene = load_scene(path)
-        RUNNERS[model](replace(scene, duration=2 * scene.output_interval, picture_times=()))
-        _WARM.add(model)
+        _short_run(load_scene(path), model)
     return time.perf_counter() - t0
 
 

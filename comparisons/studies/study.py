@@ -80,12 +80,14 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
     floor_point = None if reference_file else resolution(reference_resolution, refinements=1)
     wanted = list(dict.fromkeys(points + [p for p in (reference, floor_point) if p is not None]))
 
-    def place(p: Point) -> Path:
-        if store is not None:
-            return store.path(scene, p.model, p.options)
-        return runs_dir / f"{abs(hash(p)) % 10**12:012d}.{p.model}.h5"
+    # without a store, every point is computed, into a store of this study's own
+    keep = store is not None
+    store = store if keep else Store(runs_dir)
 
-    todo = [p for p in wanted if store is None or not store.usable(scene, p.model, p.options)[0]]
+    def place(p: Point) -> Path:
+        return store.path(scene, p.model, p.options)
+
+    todo = [p for p in wanted if not keep or not store.usable(scene, p.model, p.options)[0]]
     tasks = [Task(str(scene.path), p.model, str(place(p)), p.overrides) for p in todo]
     if not tasks:
         outcomes = []
