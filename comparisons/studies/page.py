@@ -16,6 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from fem_reference.options import SPECS as FE_SPECS  # noqa: E402
+from modal_model.options import SPECS as MODAL_SPECS  # noqa: E402
+
 from ..report import html  # noqa: E402
 from ..report.figures import FE_STYLE, MODAL_STYLE, label  # noqa: E402
 from ..metrics.compare import compare_results  # noqa: E402
@@ -86,9 +89,8 @@ def factor_chart(study: Study, option: str, quantities) -> bytes | None:
     return _png(fig)
 
 
-SWEPT_OPTIONS = ("transverse_modes", "axial_modes", "grid", "stiffening", "axial", "rtol", "atol",
-                 "integrator", "velocity_atol", "elements_per_beam", "dt", "fibre_layers", "quadrature_points",
-                 "plasticity", "max_step", "axial_family", "transverse_family", "quasi_static_iterations")
+# every option a point can set: a row holds a key of these only for the options its point sweeps
+SWEPT_OPTIONS = tuple(MODAL_SPECS) + tuple(FE_SPECS) + ("resolution",)
 
 
 def cheapest_table(study: Study) -> str:
