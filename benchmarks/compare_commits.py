@@ -1,13 +1,15 @@
 """Run two commits on the same scenes, one after the other, and print how far their answers and speeds differ.
 
-    python benchmarks/compare_commits.py OLD NEW [--scenes NAME ...] [--models modal fem] [--repeat N]
+    python benchmarks/compare_commits.py OLD NEW [--scenes NAME ...] [--models modal fem] [--repeat N] [--rounds R]
 
 OLD and NEW are git revisions; NEW may be ``worktree`` (the uncommitted tree). Each revision is
 exported into a folder of its own under ``results/commits/`` (so each keeps its own numba cache
 there), every scene runs once to compile or load the kernels, then ``--repeat`` timed runs, each
 model in a fresh process. Printed per scene, model and quantity: the largest difference over the
 series relative to the quantity's peak in OLD; and the wall time of each commit (best of the
-timed runs). A benchmark that prints figures, not a test.
+timed runs, over ``--rounds`` alternating rounds of old and new processes: this machine's speed
+changes by up to 1.8 times from one minute to the next, and alternating lets both commits meet
+its fast spells). A benchmark that prints figures, not a test.
 """
 from __future__ import annotations
 
@@ -94,6 +96,7 @@ def main(argv=None) -> int:
     ap.add_argument("--scenes", nargs="+", default=list(PAPER_SCENES))
     ap.add_argument("--models", nargs="+", default=["modal", "fem"], choices=["modal", "fem"])
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--json", default=str(ROOT / "results" / "compare_commits.json"))
     args = ap.parse_args(argv)
     where = ROOT / "results" / "commits"
@@ -101,8 +104,18 @@ def main(argv=None) -> int:
     report = []
     for scene in args.scenes:
         for model in args.models:
-            (info_old, old), (info_new, new) = (run(trees[rev], scene, model, args.repeat)
-                                                for rev in (args.old, args.new))
+            walls = {args.old: [], args.new: []}
+            for _ in range(args.rounds):
+                for rev in (args.old, args.new):
+                    info, series = run(trees[rev], scene, model, args.repeat)
+                    walls[rev].append(info["wall_s"])
+                    if rev == args.old:
+                        info_old, old = info, series
+                    else:
+                        info_new, new = info, series
+            info_old["wall_s"], info_new["wall_s"] = min(walls[args.old]), min(walls[args.new])
+            # a round's two runs are seconds apart, so their ratio sees one speed of the machine
+            ratio = float(np.median(np.divide(walls[args.new], walls[args.old])))
             worst = {}
             for name, a in old.items():
                 if name == "t" or name not in new:
@@ -114,11 +127,12 @@ def main(argv=None) -> int:
                 worst[name] = diff / peak if peak > 0 else diff
             largest = max(worst, key=worst.get)
             row = {"scene": scene, "model": model, "old_wall_s": info_old["wall_s"], "new_wall_s": info_new["wall_s"],
-                   "old_steps": info_old["steps"], "new_steps": info_new["steps"],
+                   "new_over_old_median_of_rounds": ratio, "old_steps": info_old["steps"], "new_steps": info_new["steps"],
                    "samples": [len(old["t"]), len(new["t"])], "largest_relative_difference": worst[largest],
                    "in": largest, "per_quantity": worst}
             report.append(row)
             print(f"{scene:22s} {model:5s} old {info_old['wall_s']:7.2f} s  new {info_new['wall_s']:7.2f} s  "
+                  f"(new/old {ratio:.3f}, median of {args.rounds} rounds)  "
                   f"steps {info_old['steps']}/{info_new['steps']}  largest difference {worst[largest]:.2e} of peak "
                   f"({largest})", flush=True)
             for name in sorted(worst):

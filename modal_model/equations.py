@@ -41,12 +41,14 @@ def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, wit
 
 @njit(cache=True)
 def reduced_system(d, t, qm, vm, hist, w):
-    """M_red = sum T^T M T and Q_red = sum T^T (Q - M gamma) over the beams.
+    """M_red = sum T^T M T (its lower triangle: all the Cholesky factor reads) and
+    Q_red = sum T^T (Q - M gamma) over the beams.
 
     T's rows are of two kinds: the frame angle's and the modal coordinates' select one column
     each (``selected_rows``, ``selected_columns``), and only a hinged beam's two origin rows are
     dense, over its ancestors' columns (``dense_columns``); the sum is formed block by block, never
-    multiplying by T's zeros.
+    multiplying by T's zeros. Each entry of the lower triangle sums the same terms in the same
+    order as the full product would, so skipping the upper one leaves every answer bit-identical.
     """
     chain_kinematics(d, t, qm, vm, w)
     # fields read once: a StructRef field read in a loop is a load and a reference count each time
@@ -67,7 +69,9 @@ def reduced_system(d, t, qm, vm, hist, w):
             i, r = rows[a], columns[a]
             Qred[r] += Qi[i]
             for a2 in range(ns):
-                Mred[r, columns[a2]] += Mi[i, rows[a2]]
+                c = columns[a2]
+                if c <= r:
+                    Mred[r, c] += Mi[i, rows[a2]]
         if root_kind[b] != HINGE:
             continue
         T = T_all[b]
@@ -83,11 +87,14 @@ def reduced_system(d, t, qm, vm, hist, w):
             for a in range(ns):               # the origin rows against the selected ones, and M's symmetry
                 r = columns[a]
                 mt = MT[rows[a], k]
-                Mred[r, c] += mt
-                Mred[c, r] += mt
+                if c <= r:
+                    Mred[r, c] += mt
+                if r <= c:
+                    Mred[c, r] += mt
             for k2 in range(nd):
                 c2 = dense_columns[k2]
-                Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
+                if c <= c2:
+                    Mred[c2, c] += T[0, c2] * MT[0, k] + T[1, c2] * MT[1, k]
 
 
 @njit(cache=True)
