@@ -10,10 +10,13 @@ zero-filled, C-ordered arrays for given sizes as a namedtuple, which Python code
 kernels get the same arrays as a numba StructRef (``kernel_records``): one pointer per record,
 where a namedtuple of sixty arrays would be passed as some five hundred machine arguments to
 every call and would triple the compile. The StructRef holds the namedtuple, which keeps the
-arrays alive, and views of them that carry no reference count: reading a field in a kernel
-then costs a load, not the two atomic counter updates of an owned array (which, measured, more
-than doubled the time of the modal right-hand side). A beam's data is row ``b`` of every field
-of ``BeamData``, so a kernel takes the system's beams and an index.
+arrays alive, and views of them typed ``BorrowedArray``: an array type whose values carry no
+reference count. Reading a field, taking a beam's row of it or passing it on then costs
+nothing but the load. An owned array would cost two atomic counter updates per read (which,
+measured, more than doubled the time of the modal right-hand side), and even a view with no
+owner costs two calls of numba's counting functions, which LLVM may not inline (9 % of the
+double pendulum's run). A beam's data is row ``b`` of every field of ``BeamData``, so a kernel
+takes the system's beams and an index.
 """
 from __future__ import annotations
 
@@ -21,8 +24,9 @@ from collections import namedtuple
 
 import numpy as np
 from numba import njit, types
+from numba.core.datamodel.models import ArrayModel
 from numba.experimental import structref
-from numba.extending import intrinsic
+from numba.extending import intrinsic, register_model
 from numba.np.arrayobj import make_array, populate_array
 
 F8, I8 = np.float64, np.int64
@@ -185,9 +189,33 @@ for _proxy, _type, _fields in ((BeamRef, BeamRefType, BEAM_FIELDS), (LoadRef, Lo
 structref.define_proxy(ModelRef, ModelRefType, ["owner"] + list(SYSTEM_FIELDS) + ["beams", "loads"] + list(SYSTEM_SCALARS))
 
 
+class BorrowedArray(types.Array):
+    """A view of memory that something else keeps alive (a record's namedtuple, or the caller of a
+    kernel): numba counts no references to it, and its views (``copy`` types them) are borrowed too.
+
+    Sound only where no array is allocated: a new array typed from a borrowed one would never be
+    freed. The kernels allocate nothing; they work in the records' arrays.
+    """
+
+    def __init__(self, dtype, ndim, layout, readonly=False, aligned=True):
+        super().__init__(dtype, ndim, layout, readonly=readonly, aligned=aligned,
+                         name=f"borrowed array({dtype}, {ndim}d, {layout})")
+
+    def copy(self, dtype=None, ndim=None, layout=None, readonly=None):
+        return BorrowedArray(self.dtype if dtype is None else dtype, self.ndim if ndim is None else ndim,
+                             self.layout if layout is None else layout,
+                             not self.mutable if readonly is None else readonly, self.aligned)
+
+
+@register_model(BorrowedArray)
+class BorrowedArrayModel(ArrayModel):
+    def traverse(self, builder):
+        return []                            # no member holds a counted reference: nothing to incref
+
+
 @intrinsic
 def borrowed(typingctx, arrays):
-    """The arrays of a tuple as views without a reference count, for as long as their owner lives:
+    """The arrays of a tuple as borrowed views (``BorrowedArray``), for as long as their owner lives:
     the record that holds them, or the caller that passed them."""
     def codegen(context, builder, signature, args):
         views = []
@@ -198,7 +226,8 @@ def borrowed(typingctx, arrays):
                            itemsize=source.itemsize, meminfo=None)
             views.append(view._getvalue())
         return context.make_tuple(builder, signature.return_type, views)
-    return types.BaseTuple.from_types(list(arrays))(arrays), codegen
+    views = [BorrowedArray(a.dtype, a.ndim, a.layout, not a.mutable, a.aligned) for a in arrays]
+    return types.BaseTuple.from_types(views)(arrays), codegen
 
 
 @njit(cache=True)
