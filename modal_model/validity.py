@@ -48,13 +48,23 @@ class Monitor:
         self.checked = 0
         self.stations = [shape(STATIONS * shape.length) for shape in shapes]
         beams = len(lengths)
-        self.deflection_columns = [(k, int(n.rpartition("_")[2]) - 1) for k, n in enumerate(names)
-                                   if n.startswith("w_") and n.rpartition("_")[2].isdigit()
-                                   and int(n.rpartition("_")[2]) <= beams]
-        self.plastic_columns = [k for k, n in enumerate(names) if n.startswith("eps_p_")]
+        # the sampled columns with a limit, in the order their violations are reported: each its
+        # divisor (the beam's length for a deflection), its limit and its quantity
+        deflections = [(k, self.lengths[int(n.rpartition("_")[2]) - 1], DEFLECTION, f"|{n}| / l")
+                       for k, n in enumerate(names)
+                       if n.startswith("w_") and n.rpartition("_")[2].isdigit() and int(n.rpartition("_")[2]) <= beams]
+        plastic = [(k, 1.0, PLASTIC_STRAIN, f"|{n}|") for k, n in enumerate(names) if n.startswith("eps_p_")]
+        limited = deflections + plastic
+        self.limited_columns = np.array([k for k, _, _, _ in limited], int)
+        self.divisors = np.array([v for _, v, _, _ in limited], float)
+        self.limits = np.array([v for _, _, v, _ in limited], float)
+        self.limited_quantities = [q for _, _, _, q in limited]
         self.energy_columns = [k for k, n in enumerate(names) if n in ("E_kin", "E_grav", "E_elastic", "E_plastic",
                                                                        "E_load")]
         self.grav = names.index("E_grav") if "E_grav" in names else None
+        # the energy balance so far: the first sample's total and gravity energy, the largest exchange
+        self.total0 = self.grav0 = None
+        self.exchanged = 0.0
 
     def _note(self, t, quantity, value, limit):
         if self.first is None or t < self.first.t:
@@ -66,27 +76,28 @@ class Monitor:
         if new.start >= new.stop:
             return
         tt, block = t[new], rows[new]
-        for k, b in self.deflection_columns:
-            self._first_over(tt, np.abs(block[:, k]) / self.lengths[b], DEFLECTION, f"|{self.names[k]}| / l")
-        for k in self.plastic_columns:
-            self._first_over(tt, np.abs(block[:, k]), PLASTIC_STRAIN, f"|{self.names[k]}|")
+        if self.limited_columns.size:
+            values = np.abs(block[:, self.limited_columns]) / self.divisors
+            bad = ~(values <= self.limits)                    # NaN counts as exceeded
+            if bad.any():
+                i, c = np.argwhere(bad)[0]                    # the earliest sample, then the first column
+                self._note(tt[i], self.limited_quantities[c], values[i, c], self.limits[c])
         if self.energy_conserved and self.energy_columns:
-            total = rows[:len(t), self.energy_columns].sum(axis=1)
-            drift = np.abs(total - total[0])
-            exchanged = np.maximum.accumulate(np.abs(rows[:len(t), self.grav] - rows[0, self.grav])) \
-                if self.grav is not None else np.zeros(len(t))
-            scale = np.maximum(exchanged, 1e-3 * np.max(exchanged) + 1e-300)
+            total = block[:, self.energy_columns].sum(axis=1)
+            if self.total0 is None:
+                self.total0 = total[0]
+                self.grav0 = block[0, self.grav] if self.grav is not None else 0.0
+            drift = np.abs(total - self.total0)
+            exchanged = (np.maximum.accumulate(np.maximum(np.abs(block[:, self.grav] - self.grav0), self.exchanged))
+                         if self.grav is not None else np.zeros(len(tt)))
+            self.exchanged = exchanged[-1]        # the largest exchange so far
+            scale = np.maximum(exchanged, 1e-3 * self.exchanged + 1e-300)
             # judged once a tenth of the run's exchange has happened: before that the ratio is noise
-            judged = exchanged >= 0.1 * np.max(exchanged)
-            ratio = np.where(judged, drift / scale, 0.0)[new]
-            self._first_over(tt, ratio, ENERGY, "energy balance residual / energy exchanged")
+            ratio = np.where(exchanged >= 0.1 * self.exchanged, drift / scale, 0.0)
+            bad = np.flatnonzero(~(ratio <= ENERGY))
+            if bad.size:
+                self._note(tt[bad[0]], "energy balance residual / energy exchanged", ratio[bad[0]], ENERGY)
         self.checked = len(t)
-
-    def _first_over(self, tt, values, limit, quantity):
-        bad = np.flatnonzero(~(values <= limit))          # NaN counts as exceeded
-        if bad.size:
-            i = bad[0]
-            self._note(tt[i], quantity, values[i], limit)
 
     def state(self, t, p):
         """Check the deformation of each beam's modal coordinates p[b] (sampled at time t)."""
