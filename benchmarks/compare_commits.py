@@ -62,6 +62,9 @@ def export(rev: str, where: Path) -> Path:
                 dst.parent.mkdir(parents=True, exist_ok=True)
                 if not dst.exists() or dst.read_bytes() != src.read_bytes():
                     dst.write_bytes(src.read_bytes())
+        # numba checks a cached kernel against its own file only, not its callees': start afresh
+        for cached in [*target.rglob("*.nbi"), *target.rglob("*.nbc")]:
+            cached.unlink()
         return target
     sha = subprocess.run(["git", "rev-parse", rev], cwd=ROOT, check=True, capture_output=True,
                          text=True).stdout.strip()
