@@ -13,9 +13,10 @@ from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
 from .options import ModalOptions
 from .records import (BEAM_FIELDS, HISTORY_FIELDS, LOAD_FIELDS, WORK_FIELDS, BeamData, History, LoadData,
                       ModelData, Work, allocate, kernel_records)
-from .outputs import ENERGY_COLUMNS, beam_columns, commit, sample
+from .outputs import ENERGY_COLUMNS, commit, row_width, sample
 from .system import Clamp, Hinge, System
 
+MAX_STEPS = 10**8           # accepted and rejected steps of a run: beyond them it fails as "step count exceeded"
 PROBE_LAYERS = 200          # midpoint layers of a probe section: the elastic moment is exact to 1/200^2
 
 # the records as namedtuples of arrays, for Python; the kernels' context holds the same arrays
@@ -78,7 +79,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     n_alg = lay.n_min - lay.n_dyn
     sizes = dict(beams=nb, modes=n, coords=lay.n_min, quad=nq, columns=n1, layers=n2, probes=P,
                  probe_layers=nl, probe_fibres=nl + 2, frame=3 + n, algebraic=max(n_alg, 1),
-                 state=2 * lay.n_dyn, loads=len(system.loads))
+                 state=2 * lay.n_dyn, loads=len(system.loads), stations=len(validity.STATIONS))
     bd = allocate(BeamData, BEAM_FIELDS, sizes)
     shapes_of = []
     for b, bm in enumerate(system.beams):
@@ -115,6 +116,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         bd.probe_x[b] = xp
         bd.probe_phi1[b], bd.probe_dphi1[b], bd.probe_phi2[b], _, bd.probe_ddphi2[b] = sh(xp)
         bd.probe_H[b] = sh.foreshortening(xp, opts.quadrature_points)
+        _, bd.station_dphi1[b], bd.station_phi2[b], bd.station_dphi2[b], _ = sh(validity.STATIONS * l)
         dy = bm.height / nl
         bd.probe_y[b] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
         bd.probe_layer_w[b] = bm.width * dy
@@ -298,8 +300,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     atol = absolute_tolerances(opts, arrays.data, lay)
     n_samples = int(np.floor(duration / output_interval + 1e-9)) + 1
     t_samples = np.arange(n_samples) * output_interval
-    ncol = beam_columns(len(probes)) * len(system.beams) + len(ENERGY_COLUMNS)
-    rows = np.full((n_samples, ncol), np.nan)
+    rows = np.full((n_samples, row_width(len(system.beams), len(probes))), np.nan)
     stats = np.zeros(3, np.int64)
     h_max = opts.max_step if opts.max_step > 0 else duration
     t, i_sample, status = 0.0, 0, integrators.OK
@@ -316,10 +317,10 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     landings = _without_round_off_twins(wanted + [duration], duration)
     # without a progress callback there is nothing to pause for (a compiled call costs its arguments' typing)
     reports = list(duration * np.arange(1, chunks + 1) / chunks) if progress is not None else []
-    checks = list(duration * np.arange(1, validity.CHECKS + 1) / validity.CHECKS)
+    checks = list(duration * np.arange(1, validity.CHECKS + 1) / validity.CHECKS) if opts.on_invalid == "stop" else []
     pauses = _without_round_off_twins(reports + checks + landings, duration)
     names = column_names(len(system.beams), probes)
-    monitor = validity.Monitor(names, [bm.length for bm in system.beams], shapes_of, _conserves_energy(system))
+    monitor = validity.Monitor(names, [bm.length for bm in system.beams], _conserves_energy(system))
     invalid = False
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     stopped = False
@@ -328,24 +329,25 @@ def simulate(system: System, duration: float, output_interval: float, options: M
             continue
         t_end = min(tl for tl in landings if tl >= t_pause - 1e-9 * duration)
         t_pause = min(t_pause, t_end)
-        if opts.integrator == "radau":
-            status, t, _, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, 10**8)
-        else:
-            status, i_sample = integrators.advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples,
-                                                   i_sample, rows, opts.rtol, atol, h_max, 10**8, stats)
-            t = float(state.t[0])
+        while True:                           # towards t_pause, with a look at the samples every so many steps
+            budget = MAX_STEPS - int(stats[0] + stats[1])
+            chunk = min(validity.STEPS_PER_CHECK, budget)
+            if opts.integrator == "radau":
+                status, t, _, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, chunk)
+            else:
+                status, i_sample = integrators.advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples,
+                                                       i_sample, rows, opts.rtol, atol, h_max, chunk, stats)
+                t = float(state.t[0])
+            monitor.rows(t_samples[:i_sample], rows)
+            invalid = monitor.first is not None and opts.on_invalid == "stop"
+            if invalid or not (status == integrators.TOO_MANY_STEPS and chunk < budget):
+                break
         if progress is not None:
             try:
                 progress(t, duration)
             except StopIteration:
                 stopped = t < duration
-        monitor.rows(t_samples[:i_sample], rows)
-        if i_sample:
-            monitor.state(t_samples[i_sample - 1], arrays.sample_work.p)
-        if monitor.first is not None and opts.on_invalid == "stop":
-            invalid = True
-            break
-        if status != integrators.OK:
+        if invalid or status != integrators.OK:
             break
         due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
         if due:

@@ -1,7 +1,9 @@
 """The compared quantities (MODEL.md section 4) and the energies, and committing history.
 
 Row layout per beam b: [theta, omega, then per probe k: w, M, eps_p_bot, eps_p_top, then the
-tip's global x, y]; then the system's E_kin, E_grav, E_elastic, E_plastic, E_load.
+tip's global x, y]; then the system's E_kin, E_grav, E_elastic, E_plastic, E_load; then, for
+the validity monitor and not among the results, per beam the largest transverse deformation,
+deformation rotation and axial strain over ``validity.STATIONS`` (``CHECK_COLUMNS``).
 """
 import numpy as np
 from numba import njit
@@ -13,8 +15,23 @@ from .stiffening import foreshortened_point
 ENERGY_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
 
 
+CHECK_COLUMNS = ("largest transverse deformation", "largest deformation rotation (rad)", "largest axial strain")
+
+
 def beam_columns(n_probes: int) -> int:
     return 4 + 4 * n_probes
+
+
+def row_width(n_beams: int, n_probes: int) -> int:
+    """A sample's row: the results' columns, then the validity monitor's."""
+    return (beam_columns(n_probes) + len(CHECK_COLUMNS)) * n_beams + len(ENERGY_COLUMNS)
+
+
+@njit(cache=True)
+def _largest(value, largest):
+    """max(|value|, largest), where a NaN once met stays (so the monitor sees it)."""
+    a = abs(value)
+    return a if (a > largest or a != a) else largest
 
 
 @njit(cache=True)
@@ -117,3 +134,22 @@ def sample(t, y, ctx, row):
     row[col + 2] = e_el
     row[col + 3] = e_pl
     row[col + 4] = e_load
+    col += 5
+    phi2_all, dphi2_all, dphi1_all = bd.station_phi2, bd.station_dphi2, bd.station_dphi1
+    for b in range(nb):
+        p = w.p[b]
+        phi2, dphi2, dphi1 = phi2_all[b], dphi2_all[b], dphi1_all[b]
+        deformation = rotation = strain = 0.0
+        for i in range(phi2.shape[0]):
+            u = r = a = 0.0
+            for k in range(n):
+                u += phi2[i, k] * p[k]
+                r += dphi2[i, k] * p[k]
+                a += dphi1[i, k] * p[k]
+            deformation = _largest(u, deformation)
+            rotation = _largest(r, rotation)
+            strain = _largest(a, strain)
+        row[col] = deformation
+        row[col + 1] = rotation
+        row[col + 2] = strain
+        col += 3

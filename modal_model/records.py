@@ -71,6 +71,10 @@ BEAM_FIELDS = {
     "probe_ddphi2": (F8, ("beams", "probes", "modes")),
     "probe_H": (F8, ("beams", "probes", "modes", "modes")),
     "probe_y": (F8, ("beams", "probe_fibres")),     # the section's layers, then its two surfaces
+    # where each sample checks the deformation against the model's validity limits (validity.STATIONS)
+    "station_phi2": (F8, ("beams", "stations", "modes")),
+    "station_dphi2": (F8, ("beams", "stations", "modes")),
+    "station_dphi1": (F8, ("beams", "stations", "modes")),
     "probe_layer_w": (F8, ("beams", "probe_layers")),
 }
 

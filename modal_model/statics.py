@@ -19,7 +19,7 @@ import numpy as np
 from .equations import reduced_system
 from .model import ModalResult, build, column_names, initial_state
 from .options import ModalOptions
-from .outputs import ENERGY_COLUMNS, beam_columns, commit, sample
+from .outputs import commit, row_width, sample
 from .stiffening import FIRST_ORDER
 from .system import System
 
@@ -124,8 +124,7 @@ def solve_static(system: System, options: ModalOptions | None = None, load_steps
             eq.residual(qq, 0.0)                        # the kinematics at qq
             return _end_value(records, lay, b, end, component, qq)
 
-    ncol = beam_columns(len(probes)) * len(system.beams) + len(ENERGY_COLUMNS)
-    rows = np.full((load_steps + 1, ncol), np.nan)
+    rows = np.full((load_steps + 1, row_width(len(system.beams), len(probes))), np.nan)
     fractions, factors = [0.0], [0.0]
     eq.commit(q, 0.0)
     sample(0.0, eq.state(q), eq.ctx, rows[0])

@@ -4,8 +4,12 @@ The model is a small-deformation floating-frame model with small strains: its mo
 must stay small against the beam's length, its deformation's section rotation small, its axial and
 plastic strains within small strains, and (where the energy is conserved) its energy balance closed.
 Each check has a stated limit; the first one exceeded is recorded with its time, quantity and value.
-The rows are checked at every output sample; the deformation at the pauses of the run (the last
-sampled state), which come at least ``CHECKS`` times a run.
+Every output sample is checked: its row holds, besides the results, each beam's largest deformation,
+deformation rotation and axial strain over ``STATIONS`` (``outputs.CHECK_COLUMNS``, written by the
+sampling kernel). The monitor reads the rows sampled since its last look at each pause of the
+run, which come every ``STEPS_PER_CHECK`` steps (a fraction of a second of work, so that the
+pauses cost under 1 % of it) and, in a run that stops when invalid, also ``CHECKS`` times in
+simulated time, so that it stops within a fiftieth of its duration of the violation.
 """
 from __future__ import annotations
 
@@ -13,6 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .outputs import CHECK_COLUMNS
+
+STEPS_PER_CHECK = 2000
 CHECKS = 50
 
 # the stated limits
@@ -39,22 +46,26 @@ class Violation:
 class Monitor:
     """The first violation of a run, from its rows and its sampled states."""
 
-    def __init__(self, names: list[str], lengths, shapes, energy_conserved: bool):
+    def __init__(self, names: list[str], lengths, energy_conserved: bool):
+        """names: the results' columns of a row; each beam's three deformation checks follow them."""
         self.names = names
         self.lengths = np.asarray(lengths, float)
-        self.shapes = shapes
         self.energy_conserved = energy_conserved
         self.first: Violation | None = None
         self.checked = 0
-        self.stations = [shape(STATIONS * shape.length) for shape in shapes]
         beams = len(lengths)
-        # the sampled columns with a limit, in the order their violations are reported: each its
-        # divisor (the beam's length for a deflection), its limit and its quantity
+        # the columns with a limit, in the order their violations are reported: each its divisor
+        # (the beam's length for a deflection), its limit and its quantity
         deflections = [(k, self.lengths[int(n.rpartition("_")[2]) - 1], DEFLECTION, f"|{n}| / l")
                        for k, n in enumerate(names)
                        if n.startswith("w_") and n.rpartition("_")[2].isdigit() and int(n.rpartition("_")[2]) <= beams]
         plastic = [(k, 1.0, PLASTIC_STRAIN, f"|{n}|") for k, n in enumerate(names) if n.startswith("eps_p_")]
-        limited = deflections + plastic
+        stations = []
+        for b in range(beams):
+            k = len(names) + len(CHECK_COLUMNS) * b
+            stations += [(k, self.lengths[b], DEFLECTION, f"{CHECK_COLUMNS[0]} / l"),
+                         (k + 1, 1.0, ROTATION, CHECK_COLUMNS[1]), (k + 2, 1.0, AXIAL_STRAIN, CHECK_COLUMNS[2])]
+        limited = deflections + plastic + stations
         self.limited_columns = np.array([k for k, _, _, _ in limited], int)
         self.divisors = np.array([v for _, v, _, _ in limited], float)
         self.limits = np.array([v for _, _, v, _ in limited], float)
@@ -98,19 +109,6 @@ class Monitor:
             if bad.size:
                 self._note(tt[bad[0]], "energy balance residual / energy exchanged", ratio[bad[0]], ENERGY)
         self.checked = len(t)
-
-    def state(self, t, p):
-        """Check the deformation of each beam's modal coordinates p[b] (sampled at time t)."""
-        for b, (_, dphi1, phi2, dphi2, _) in enumerate(self.stations):
-            q = p[b]
-            self._check(t, np.max(np.abs(phi2 @ q)) / self.lengths[b], DEFLECTION,
-                        "largest transverse deformation / l")
-            self._check(t, np.max(np.abs(dphi2 @ q)), ROTATION, "largest deformation rotation (rad)")
-            self._check(t, np.max(np.abs(dphi1 @ q)), AXIAL_STRAIN, "largest axial strain")
-
-    def _check(self, t, value, limit, quantity):
-        if not value <= limit:
-            self._note(t, quantity, value, limit)
 
     @property
     def text(self) -> str:
