@@ -73,3 +73,27 @@ def test_massive_plasticity_takes_the_fe_fibres_past_small_strains(tmp_path, cap
     res = read_result(out)
     assert res.validity.startswith("invalid from t = ") and res.invalid_from < 0.5
     assert f"the modal model is {res.validity}" in capsys.readouterr().err
+
+
+def test_each_sample_carries_the_largest_deformation_rotation_and_axial_strain_over_the_stations():
+    """The first simply supported mode alone, p_1 = a: its deflection peaks at midspan (a) and its
+    section rotation at the ends (a pi / l, both stations), it has no axial strain, and the sampled
+    midspan probe (the probe tables, another path) sees the same deflection."""
+    from comparisons.scenes import to_modal
+    from modal_model import model
+    from modal_model.outputs import row_width, sample
+
+    scene = load_scene("paper_single_elastic")
+    system, opts = to_modal.modal_system(scene), to_modal.modal_options(scene)
+    ctx, _, lay, _ = model.build(system, opts, (0.5,))
+    y = model.initial_state(system, lay)
+    a, length = 2e-3, system.beams[0].length
+    y[lay.p_index[0, lay.n_axial]] = a
+    row = np.full(row_width(1, 1), np.nan)
+    sample(0.0, y, ctx, row)
+    deformation, rotation, strain = row[-3:]
+    names = model.column_names(1, (0.5,))
+    assert deformation == pytest.approx(a, rel=1e-14)
+    assert rotation == pytest.approx(a * np.pi / length, rel=1e-14)
+    assert strain == 0.0
+    assert row[names.index("w_mid_1")] == pytest.approx(deformation, rel=1e-12)
