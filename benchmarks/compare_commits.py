@@ -1,6 +1,7 @@
 """Run two commits on the same scenes, one after the other, and print how far their answers and speeds differ.
 
     python benchmarks/compare_commits.py OLD NEW [--scenes NAME ...] [--models modal fem] [--repeat N] [--rounds R]
+                                         [--fixed-step H]
 
 OLD and NEW are git revisions; NEW may be ``worktree`` (the uncommitted tree). Each revision is
 exported into a folder of its own under ``results/commits/`` (so each keeps its own numba cache
@@ -9,7 +10,10 @@ model in a fresh process. Printed per scene, model and quantity: the largest dif
 series relative to the quantity's peak in OLD; and the wall time of each commit (best of the
 timed runs, over ``--rounds`` alternating rounds of old and new processes: this machine's speed
 changes by up to 1.8 times from one minute to the next, and alternating lets both commits meet
-its fast spells). A benchmark that prints figures, not a test.
+its fast spells). ``--fixed-step H`` runs the modal model at fixed steps of H (rtol = atol = 1,
+which accepts every step, and max_step = H): the step controller is then out of the comparison,
+and what is left of a difference is round-off carried by the equations alone. A benchmark that
+prints figures, not a test.
 """
 from __future__ import annotations
 
@@ -36,12 +40,13 @@ try:                                   # the harness's layout since its sub-pack
 except ImportError:
     from comparisons.scene import load_scene
     from comparisons.runs import RUNNERS
-scene_path, model, out, repeat = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+scene_path, model, out, repeat, overrides = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), \
+    json.loads(sys.argv[5])
 scene = load_scene(scene_path)
 walls = []
 for _ in range(repeat + 1):            # the first run compiles or loads the kernels
     t0 = time.perf_counter()
-    res = RUNNERS[model](scene)
+    res = RUNNERS[model](scene, **overrides)
     walls.append(time.perf_counter() - t0)
 best = min(walls[1:])
 np.savez(out, t=res.t, **{k: np.asarray(v) for k, v in res.series.items()})
@@ -76,7 +81,7 @@ def export(rev: str, where: Path) -> Path:
     return target
 
 
-def run(tree: Path, scene: str, model: str, repeat: int) -> tuple[dict, dict]:
+def run(tree: Path, scene: str, model: str, repeat: int, overrides: dict) -> tuple[dict, dict]:
     out = tree / "compare" / f"{scene}.{model}.npz"
     out.parent.mkdir(parents=True, exist_ok=True)
     env = {"PYTHONPATH": str(tree), "PATH": "/usr/bin:/bin", "OPENBLAS_NUM_THREADS": "1",
@@ -84,7 +89,7 @@ def run(tree: Path, scene: str, model: str, repeat: int) -> tuple[dict, dict]:
     scenes = next(p for p in (tree / "comparisons" / "scenes" / "bundled", tree / "comparisons" / "scenes",
                               tree / "scenes") if p.is_dir())
     proc = subprocess.run([sys.executable, "-c", RUNNER, str(scenes / f"{scene}.toml"), model, str(out),
-                           str(repeat)], cwd=tree, env=env, capture_output=True, text=True)
+                           str(repeat), json.dumps(overrides)], cwd=tree, env=env, capture_output=True, text=True)
     if proc.returncode != 0:
         raise SystemExit(f"{tree.name}: {scene} [{model}] failed:\n{proc.stderr[-3000:]}")
     info = json.loads(proc.stdout.strip().splitlines()[-1])
@@ -100,6 +105,7 @@ def main(argv=None) -> int:
     ap.add_argument("--models", nargs="+", default=["modal", "fem"], choices=["modal", "fem"])
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--fixed-step", type=float, default=None, metavar="H")
     ap.add_argument("--json", default=str(ROOT / "results" / "compare_commits.json"))
     args = ap.parse_args(argv)
     where = ROOT / "results" / "commits"
@@ -110,7 +116,9 @@ def main(argv=None) -> int:
             walls = {args.old: [], args.new: []}
             for _ in range(args.rounds):
                 for rev in (args.old, args.new):
-                    info, series = run(trees[rev], scene, model, args.repeat)
+                    overrides = ({"rtol": 1.0, "atol": 1.0, "max_step": args.fixed_step}
+                                 if args.fixed_step and model == "modal" else {})
+                    info, series = run(trees[rev], scene, model, args.repeat, overrides)
                     walls[rev].append(info["wall_s"])
                     if rev == args.old:
                         info_old, old = info, series
