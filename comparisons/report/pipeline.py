@@ -109,7 +109,8 @@ def _build_into(out: Path, scenes, jobs, progress, force, t0):
             return write_scene_page, (outcome.task.scene_path, str(out), runs, force), PAGE_COST
         return None
 
-    _, written = run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after)
+    _, written = run_tasks(tasks, durations, costs, jobs=jobs, progress=progress, after=after,
+                           expected_followups=PAGE_COST * len(scenes))
     page_problems = dict(written)
     pages = [_scene_summary(s, data, done[str(s.path)], force, warn=True) for s in scenes]
     for i, p in enumerate(pages):

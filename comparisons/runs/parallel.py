@@ -140,7 +140,7 @@ COMPILE_COST = {"fem": 35.0, "modal": 30.0}      # cold compiles, s, measured
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
-              progress: bool = True, after=None) -> tuple[list[Outcome], list]:
+              progress: bool = True, after=None, expected_followups: float = 0.0) -> tuple[list[Outcome], list]:
     """Run every task; returns (outcomes in the order of ``tasks``, the follow-ups' values).
 
     Each task writes its own result file. With several processes, each model's kernels are
@@ -148,14 +148,17 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     ``after(outcome)``, called in this process as each task finishes, may return
     ``(function, args, cost)``: a follow-up (say, a report page once its scene's runs are in)
     that the same workers run while the other tasks go on; a picklable module-level function.
+    ``expected_followups``: their total cost as the caller foresees it, counted in the progress
+    bar from the start, so that the bar does not step back as they come.
     """
     for t in tasks:
         Path(t.out).parent.mkdir(parents=True, exist_ok=True)
     order = sorted(range(len(tasks)), key=lambda i: -costs[i])
     # progress in estimated work, not simulated seconds: an FE second costs many modal seconds
     weight = {t: c / max(d, 1e-300) for t, c, d in zip(tasks, costs, durations)}
-    bar = tqdm(total=float(sum(costs)), desc=f"{len(tasks)} runs on {jobs} processes", disable=not progress,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]")
+    bar = tqdm(total=float(sum(costs)) + expected_followups, desc=f"{len(tasks)} runs on {jobs} processes",
+               disable=not progress, bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]")
+    bar.unclaimed = expected_followups     # what the follow-ups so far have not yet used of it
     outcomes: list[Outcome | None] = [None] * len(tasks)
     extras = []
     _single_threaded_env()
@@ -166,7 +169,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
             follow = after(outcomes[i]) if after else None
             if follow:
                 fn, args, c = follow
-                bar.total += c
+                _claim(bar, c)
                 extras.append(fn(*args))
                 bar.update(c)
         bar.close()
@@ -184,6 +187,13 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
                 raise
     bar.close()
     return outcomes, extras
+
+
+def _claim(bar, cost: float):
+    """A follow-up's cost: out of what was foreseen, and beyond it added to the total."""
+    used = min(cost, bar.unclaimed)
+    bar.unclaimed -= used
+    bar.total += cost - used
 
 
 def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, outcomes, extras):
@@ -229,7 +239,7 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, o
                 g = pool.submit(fn, *args)
                 followers[g] = c
                 pending.add(g)
-                bar.total += c
+                _claim(bar, c)
         bar.n = sum(reached.values())
         bar.refresh()
         time.sleep(0.25)
