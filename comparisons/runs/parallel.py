@@ -158,7 +158,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     weight = {t: c / max(d, 1e-300) for t, c, d in zip(tasks, costs, durations)}
     bar = tqdm(total=float(sum(costs)) + expected_followups, desc=f"{len(tasks)} runs on {jobs} processes",
                disable=not progress, bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]")
-    bar.unclaimed = expected_followups     # what the follow-ups so far have not yet used of it
+    foreseen = _Foreseen(expected_followups)
     outcomes: list[Outcome | None] = [None] * len(tasks)
     extras = []
     _single_threaded_env()
@@ -169,7 +169,7 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
             follow = after(outcomes[i]) if after else None
             if follow:
                 fn, args, c = follow
-                _claim(bar, c)
+                foreseen.claim(bar, c)
                 extras.append(fn(*args))
                 bar.update(c)
         bar.close()
@@ -179,7 +179,8 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
         queue = manager.Queue()
         with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
             try:
-                _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, outcomes, extras)
+                _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, foreseen, outcomes,
+                          extras)
             except BaseException:
                 # the pool would let its workers finish their runs first: what stops the command stops them
                 for child in mp.active_children():
@@ -189,14 +190,19 @@ def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], job
     return outcomes, extras
 
 
-def _claim(bar, cost: float):
-    """A follow-up's cost: out of what was foreseen, and beyond it added to the total."""
-    used = min(cost, bar.unclaimed)
-    bar.unclaimed -= used
-    bar.total += cost - used
+@dataclass
+class _Foreseen:
+    """What the caller foresaw the follow-ups to cost, less what those so far have used."""
+    left: float
+
+    def claim(self, bar, cost: float):
+        """A follow-up's cost comes out of what was foreseen; beyond it, it adds to the bar's total."""
+        used = min(cost, self.left)
+        self.left -= used
+        bar.total += cost - used
 
 
-def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, outcomes, extras):
+def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, foreseen, outcomes, extras):
     """Compile each model in one worker, then start its runs, and their follow-ups as they finish."""
     models = sorted({t.model for t in tasks}, key=lambda m: -COMPILE_COST.get(m, 0.0))
     compiles = {pool.submit(_compile, sorted({t.scene_path for t in tasks if t.model == m}), m): m
@@ -239,7 +245,7 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, o
                 g = pool.submit(fn, *args)
                 followers[g] = c
                 pending.add(g)
-                _claim(bar, c)
+                foreseen.claim(bar, c)
         bar.n = sum(reached.values())
         bar.refresh()
         time.sleep(0.25)
