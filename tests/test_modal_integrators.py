@@ -54,6 +54,20 @@ def test_progress_pauses_do_not_change_the_steps(single_elastic, integrator):
         assert np.array_equal(runs[0].series[column], runs[1].series[column]), column
 
 
+@pytest.mark.parametrize("integrator", ["rk4", "radau"])
+def test_the_validity_monitors_pauses_do_not_change_the_answers(single_elastic, integrator, monkeypatch):
+    """The monitor looks at the samples every STEPS_PER_CHECK steps: each look is a pause of the
+    driver, which resumes where it stopped (Radau: scipy's solver object, kept)."""
+    from modal_model import validity
+    runs = []
+    for steps in (10**9, 50):
+        monkeypatch.setattr(validity, "STEPS_PER_CHECK", steps)
+        runs.append(run_modal(single_elastic, integrator=integrator, rtol=1e-8, axial="quasi-static"))
+    assert runs[1].stats["steps"] == runs[0].stats["steps"] > 10 * 50
+    for column in runs[0].series:
+        assert np.array_equal(runs[0].series[column], runs[1].series[column]), column
+
+
 def test_rk4_converges_with_fourth_order():
     """A smooth problem (rigid axial, one bending mode) with the step fixed by max_step: error ~ h^4."""
     system = System(beams=(Beam(**PAPER),), joints=(Pin(0),))
