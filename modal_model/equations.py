@@ -65,13 +65,11 @@ def reduced_system(d, t, qm, vm, hist, w):
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
             Qi[i] -= Mi[i, 0] * gam[b, 0] + Mi[i, 1] * gam[b, 1] + Mi[i, 2] * gam[b, 2]
         ns, rows, columns = n_selected[b], selected_rows[b], selected_columns[b]
-        for a in range(ns):
+        for a in range(ns):                   # columns ascend: a2 <= a is the lower triangle
             i, r = rows[a], columns[a]
             Qred[r] += Qi[i]
-            for a2 in range(ns):
-                c = columns[a2]
-                if c <= r:
-                    Mred[r, c] += Mi[i, rows[a2]]
+            for a2 in range(a + 1):
+                Mred[r, columns[a2]] += Mi[i, rows[a2]]
         if root_kind[b] != HINGE:
             continue
         T = T_all[b]

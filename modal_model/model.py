@@ -121,8 +121,9 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         bd.probe_y[b] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
         bd.probe_layer_w[b] = bm.width * dy
         j = system.root_joint(b)
-        selected = ([] if isinstance(j, Clamp) else [(2, lay.theta_index[b])]) + [
-            (3 + m, lay.p_index[b, m]) for m in range(n)]
+        # in the order of their columns: the reduced system's lower triangle is then each row's first ones
+        selected = sorted(([] if isinstance(j, Clamp) else [(2, lay.theta_index[b])]) + [
+            (3 + m, lay.p_index[b, m]) for m in range(n)], key=lambda row_column: row_column[1])
         bd.n_selected[b] = len(selected)
         bd.selected_rows[b, :len(selected)] = [i for i, _ in selected]
         bd.selected_columns[b, :len(selected)] = [c for _, c in selected]

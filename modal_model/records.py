@@ -50,7 +50,7 @@ BEAM_FIELDS = {
     "p_index": (I8, ("beams", "modes")),            # each modal coordinate's place in the coordinates
     "dense_columns": (I8, ("beams", "coords")),     # where a hinged beam's origin rows of T can be non-zero
     # the rows of T that select one coordinate each (the frame angle's unless clamped, the modes'), and
-    # that coordinate; n_selected of them
+    # that coordinate; n_selected of them, in ascending order of the coordinate
     "selected_rows": (I8, ("beams", "frame")),
     "selected_columns": (I8, ("beams", "frame")),
     **{k: (F8, ("beams", "modes")) for k in _BEAM_VECTORS},
