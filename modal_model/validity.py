@@ -44,7 +44,7 @@ class Violation:
 
 
 class Monitor:
-    """The first violation of a run, from its rows and its sampled states."""
+    """The first violation of a run, from its sampled rows."""
 
     def __init__(self, names: list[str], lengths, energy_conserved: bool):
         """names: the results' columns of a row; each beam's three deformation checks follow them."""
