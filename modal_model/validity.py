@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .outputs import CHECK_COLUMNS
+from .outputs import CHECK_COLUMNS, ENERGY_COLUMNS
 
 STEPS_PER_CHECK = 2000
 CHECKS = 50
@@ -48,7 +48,6 @@ class Monitor:
 
     def __init__(self, names: list[str], lengths, energy_conserved: bool):
         """names: the results' columns of a row; each beam's three deformation checks follow them."""
-        self.names = names
         self.lengths = np.asarray(lengths, float)
         self.energy_conserved = energy_conserved
         self.first: Violation | None = None
@@ -70,8 +69,7 @@ class Monitor:
         self.divisors = np.array([v for _, v, _, _ in limited], float)
         self.limits = np.array([v for _, _, v, _ in limited], float)
         self.limited_quantities = [q for _, _, _, q in limited]
-        self.energy_columns = [k for k, n in enumerate(names) if n in ("E_kin", "E_grav", "E_elastic", "E_plastic",
-                                                                       "E_load")]
+        self.energy_columns = [k for k, n in enumerate(names) if n in ENERGY_COLUMNS]
         self.grav = names.index("E_grav") if "E_grav" in names else None
         # the energy balance so far: the first sample's total and gravity energy, the largest exchange
         self.total0 = self.grav0 = None
