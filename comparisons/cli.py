@@ -10,6 +10,7 @@ from pathlib import Path
 from modal_model.options import OptionError
 
 from .runs import bench, results
+from .runs.folders import FolderError
 from .runs.run import MODELS, RunInterrupted, default_output, run_scene
 from .scenes.reader import FEM_RESOLUTIONS, SceneError, load_scene
 
@@ -359,7 +360,7 @@ def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)
-    except (SceneError, OptionError, results.ResultError) as e:
+    except (SceneError, OptionError, results.ResultError, FolderError) as e:
         print(f"beamval: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as e:             # SIGINT, or SIGTERM where runs go to worker processes

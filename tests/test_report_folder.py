@@ -1,24 +1,70 @@
 """`beamval report` replaces the old report only when every page is made: a failed scene shows as
-failed, never as stale results, and a stopped build leaves the old report as it was. A static
-scene's page has the load paths of both models."""
+failed, never as stale results, and a stopped build leaves the old report as it was. It replaces
+only a report that beamval made there: a folder holding anything else is refused, before any run
+and again at the swap, and left as it was. A static scene's page has the load paths of both models."""
+import json
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
 
+from comparisons.cli import main
 from comparisons.report import pipeline
-from comparisons.runs import run
+from comparisons.runs import folders, run
 from comparisons.scenes.reader import BUNDLED
 
 STATIC = str(BUNDLED / "cantilever_end_moment_epp.toml")
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def old_report(tmp_path) -> Path:
+    """A report an earlier build made: its pages, a result file and its marker."""
     out = tmp_path / "reports"
     (out / "data").mkdir(parents=True)
     (out / "index.html").write_text("<p>the old index</p>")
     (out / "stale.html").write_text("<p>a page of a scene no longer reported</p>")
     (out / "data" / "stale.modal.h5").write_bytes(b"old")
+    folders.mark(out, pipeline.REPORT)
     return out
+
+
+def users_folder(tmp_path) -> Path:
+    """The user's folder: a notes file and a sub-folder with a file."""
+    out = tmp_path / "mine"
+    (out / "sub").mkdir(parents=True)
+    (out / "notes.txt").write_text("my notes")
+    (out / "sub" / "data.csv").write_text("1,2,3")
+    return out
+
+
+def unmarked_report(tmp_path) -> Path:
+    """What an earlier beamval, before markers, left: pages and result files only."""
+    out = old_report(tmp_path)
+    (out / pipeline.REPORT.marker).unlink()
+    return out
+
+
+def report_with_notes(tmp_path) -> Path:
+    out = old_report(tmp_path)
+    (out / "notes.txt").write_text("my notes")
+    return out
+
+
+def files_in(folder: Path) -> dict:
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def fast_build(monkeypatch, meanwhile=lambda: None):
+    """build without runs: its staging folder gets an index and a result file; ``meanwhile`` runs
+    while it is being made."""
+    def made(out, scenes, *args):
+        (out / "data").mkdir()
+        (out / "index.html").write_text("<p>the new index</p>")
+        (out / "data" / "x.modal.h5").write_bytes(b"new")
+        meanwhile()
+        return []
+    monkeypatch.setattr(pipeline, "_build_into", made)
 
 
 def test_a_static_scene_is_reported_and_the_old_report_replaced_whole(tmp_path):
@@ -80,5 +126,62 @@ def test_a_report_folder_that_is_a_file_is_refused_before_any_run(tmp_path, monk
     target = tmp_path / "reports"
     target.write_text("not a folder")
     monkeypatch.setattr(pipeline, "run_tasks", lambda *a, **k: pytest.fail("a run started"))
-    with pytest.raises(pipeline.ReportError, match="is a file"):
+    with pytest.raises(folders.FolderError, match="is a file"):
         pipeline.build([STATIC], out_dir=target, jobs=1, progress=False)
+
+
+@pytest.mark.parametrize("folder, foreign, hint", [
+    (users_folder, ["notes.txt", "sub/data.csv"], "is missing"),
+    (unmarked_report, ["data/stale.modal.h5", "index.html", "stale.html"], "delete it by hand"),
+    (report_with_notes, ["notes.txt"], "not part of the report beamval made there"),
+])
+def test_a_folder_holding_anything_but_a_report_of_beamvals_is_refused_and_kept(
+        tmp_path, monkeypatch, capsys, folder, foreign, hint):
+    out = folder(tmp_path)
+    before = files_in(out)
+    monkeypatch.setattr(pipeline, "run_tasks", lambda *a, **k: pytest.fail("a run started"))
+    assert main(["report", STATIC, "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and err.startswith(f"beamval: {out}: ")
+    assert all(f in err for f in foreign) and f"{len(foreign)} file" in err and hint in err
+    assert "another --out" in err and f"move those files out of {out}" in err
+    assert files_in(out) == before
+    assert not list(tmp_path.glob(f".{out.name}.*"))          # refused before a staging folder was made
+
+
+@pytest.mark.parametrize("where", ["new/reports", "empty"])
+def test_a_new_or_empty_folder_takes_the_report_and_the_next_build_replaces_it(tmp_path, monkeypatch, where):
+    out = tmp_path / where
+    if where == "empty":
+        out.mkdir()
+    fast_build(monkeypatch)
+    pipeline.build([STATIC], out_dir=out, jobs=1, progress=False)
+    marker = json.loads((out / ".beamval-report").read_text())
+    assert marker["format"] == "beamval-report" and marker["made_by"].startswith("beamval ")
+    assert marker["files"] == ["data/x.modal.h5", "index.html"]
+    (out / "index.html").write_text("<p>the first index</p>")
+    pipeline.build([STATIC], out_dir=out, jobs=1, progress=False)
+    assert (out / "index.html").read_text() == "<p>the new index</p>"
+    assert not list(out.parent.glob(f".{out.name}.*"))
+
+
+def test_a_file_that_comes_during_the_build_is_refused_at_the_swap_and_the_new_report_kept(tmp_path, monkeypatch):
+    out = old_report(tmp_path)
+    before = files_in(out)
+    fast_build(monkeypatch, meanwhile=lambda: (out / "notes.txt").write_text("written meanwhile"))
+    with pytest.raises(folders.FolderError, match="notes.txt") as refused:
+        pipeline.build([STATIC], out_dir=out, jobs=1, progress=False)
+    assert files_in(out) == {**before, "notes.txt": b"written meanwhile"}
+    kept, = tmp_path.glob(".reports.*.partial")
+    assert f"the new report is kept in {kept}" in str(refused.value)
+    assert (kept / "index.html").read_text() == "<p>the new index</p>"
+
+
+def test_the_checkout_tracks_no_file_in_the_default_output_folders():
+    """The main job writes reports/ (and studies results/): a tracked file there would be refused,
+    or else deleted, by the first run in a checkout."""
+    if not (ROOT / ".git").exists() or shutil.which("git") is None:
+        pytest.skip("not a git checkout")
+    tracked = subprocess.run(["git", "ls-files", "reports", "reports-hard", "results"], cwd=ROOT,
+                             capture_output=True, text=True, check=True).stdout.split()
+    assert tracked == []

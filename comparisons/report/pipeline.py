@@ -4,10 +4,12 @@ The pipeline: validate every scene, run both models on each (parallel processes)
 scene's page as soon as its runs are in, then the index with the paper's claims.
 
 reports/
+    .beamval-report           the marker: beamval made this folder, and the files it made (runs/folders.py)
     index.html                the paper's claims checked on both models, one line per scene
     <scene>.html              figures, metric table, acceptance, runs, pictures, scene file
     data/<scene>.<model>.h5   the result files the pages were made from
     data/<scene>.fem.mesh.xdmf (+ .h5)   the FE reference's deformed beams, for ParaView
+    study/                    the small mode study (study.csv, study.html)
 """
 from __future__ import annotations
 
@@ -20,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..metrics import compare
+from ..runs import folders
 from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import read_pair
 from ..scenes.reader import Scene, load_scene
@@ -35,6 +38,7 @@ def result_path(data: Path, scene: Scene, model: str) -> Path:
 
 
 PAGE_COST = 8.0          # a page's figures and pictures, in the units of parallel.cost
+REPORT = folders.Kind("report", "report", "--out", replaces=True)
 
 
 class ReportError(ValueError):
@@ -55,12 +59,14 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
     once every page is written: a report never mixes new pages with stale ones. A scene whose
     runs or page fail shows as failed, with the reason, on the index and on its page. If the
     build itself stops (an interrupt), the old report stays as it was and what was made so far
-    is kept in the fresh folder, whose name is printed."""
+    is kept in the fresh folder, whose name is printed.
+
+    ``out_dir`` must not exist, be empty or hold only a report that beamval made there, as its
+    marker says (runs/folders.py): anything else is refused (folders.FolderError) before any run,
+    and again at the swap, if a file came meanwhile."""
     t0 = time.perf_counter()
     scenes = [load_scene(p) for p in scene_paths]
-    final = Path(out_dir)
-    if final.exists() and not final.is_dir():
-        raise ReportError(f"{final}: is a file; give a folder for the report (--out)")
+    final = folders.check(out_dir, REPORT)
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(prefix=f".{final.name}.", suffix=".partial", dir=final.parent))
@@ -71,6 +77,7 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
     os.chmod(staging, 0o777 & ~umask)          # as a folder made by mkdir, not mkdtemp's private one
     try:
         pages = _build_into(staging, scenes, jobs, progress, force, t0)
+        folders.mark(staging, REPORT)
     except BaseException:
         print(f"beamval report: stopped; {final} is as it was, and what was made so far is in {staging}",
               file=sys.stderr)
@@ -80,7 +87,12 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
 
 
 def _replace_folder(final: Path, fresh: Path):
-    """fresh takes final's place; the old folder is removed only after the swap."""
+    """fresh takes final's place, if final still holds only a report of beamval's; the old folder is
+    removed only after the swap. A refusal keeps fresh and says where it is."""
+    try:
+        folders.check(final, REPORT)
+    except folders.FolderError as e:
+        raise folders.FolderError(f"{e}; the new report is kept in {fresh}") from None
     if not final.exists():
         os.rename(fresh, final)
         return

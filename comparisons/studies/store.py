@@ -1,7 +1,11 @@
 """A content-addressed store of result files: a run is kept under a key made of the scene text, the
 model, its full options and the code, so a repeated or interrupted study computes only what is
 missing. An entry is used only if it reads back whole (checksums) and its own record of what it
-was computed from matches its key; anything else is computed again."""
+was computed from matches its key; anything else is computed again.
+
+The store's folder is beamval's (runs/folders.py): it carries the marker ``.beamval-store``, and a
+folder without it holding anything but store entries is refused. The store writes only at its
+keys' paths and deletes nothing: a damaged entry is replaced by its new run's file, renamed onto it."""
 from __future__ import annotations
 
 import hashlib
@@ -9,11 +13,15 @@ import json
 from dataclasses import asdict
 from pathlib import Path
 
+from ..runs import folders
 from ..runs.results import ResultError, code_sha256, read_result, scene_sha256
 from ..scenes.reader import Scene, fem_options_from
 from ..scenes.to_modal import modal_options
 
 DEFAULT = Path("results") / "store"
+# what the store writes: <2 hex>/<key>.h5, the FE's mesh files beside it, a write's temporary files
+ENTRY = r"[0-9a-f]{2}/([0-9a-f]{64}(\.h5|\.mesh\.xdmf|\.mesh\.h5)(\.[^/]+\.(part|check))?)?"
+KIND = folders.Kind("store", "result store", "--store", adopt=ENTRY)
 
 
 def full_options(scene: Scene, model: str, overrides: dict) -> dict:
@@ -32,6 +40,14 @@ def key(scene: Scene, model: str, overrides: dict) -> str:
 class Store:
     def __init__(self, root=DEFAULT):
         self.root = Path(root)
+
+    def check(self) -> Path:
+        """Refuse (folders.FolderError) a folder that holds files the store did not make."""
+        return folders.check(self.root, KIND)
+
+    def claim(self) -> Path:
+        """`check`, and mark the folder as the store's before the first entry goes in."""
+        return folders.claim(self.root, KIND)
 
     def path(self, scene: Scene, model: str, overrides: dict) -> Path:
         k = key(scene, model, overrides)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..metrics.compare import compare_results
+from ..runs import folders
 from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import check_against_scene
 from .distributed import run_on_dask
@@ -28,6 +29,8 @@ PARETO_METRIC = "rms_rel"
 # (the elasto-plastic double pendulum's inner midspan fibres: 4 to 5 %): it cannot judge a 1 % target
 UNRESOLVED_FLOOR = 0.02
 TARGETS = (0.01, 0.05, 0.10)
+# study.csv, study.html and, without a store, runs/ (a store of its own); other files are never touched
+STUDY = folders.Kind("study", "study", "--out")
 
 
 @dataclass
@@ -71,10 +74,15 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
               jobs: int = 2, store: Store | None = Store(), progress: bool = True, scheduler: str | None = None) -> Study:
     """Run what the store lacks (local processes, or the Dask scheduler at ``scheduler``), then judge
     every point against the reference: the reference file given (an FE result of this scene), or
-    the FE reference at ``reference_resolution``."""
+    the FE reference at ``reference_resolution``.
+
+    ``out_dir`` and the store must each be empty, new or beamval's own (runs/folders.py): a folder
+    holding anything else is refused (folders.FolderError) before anything is computed."""
+    out = folders.check(out_dir, STUDY)
+    if store is not None:
+        store.check()
     if reference_file:
         check_against_scene(read_result(reference_file), scene, "fem")
-    out = Path(out_dir)
     runs_dir = out / "runs"
     reference = None if reference_file else resolution(reference_resolution)
     floor_point = None if reference_file else resolution(reference_resolution, refinements=1)
@@ -87,6 +95,8 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
     def place(p: Point) -> Path:
         return store.path(scene, p.model, p.options)
 
+    folders.claim(out, STUDY)              # before the store's: the store may lie inside it
+    store.claim()
     todo = [p for p in wanted if not keep or not store.usable(scene, p.model, p.options)[0]]
     tasks = [Task(str(scene.path), p.model, str(place(p)), p.overrides) for p in todo]
     if not tasks:
@@ -190,9 +200,10 @@ def read_csv(path) -> list[dict]:
 
 
 def write_outputs(study: Study, out_dir) -> tuple[Path, Path]:
-    """study.csv and study.html in out_dir."""
+    """study.csv and study.html in out_dir (refused by folders.FolderError unless it is new, empty
+    or a study folder of beamval's)."""
     from .page import page
-    out = Path(out_dir)
+    out = folders.claim(out_dir, STUDY)
     csv_path = write_csv(study, out / "study.csv")
     figure6 = {}
     for p, path in study.paths.items():
