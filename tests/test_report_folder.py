@@ -144,7 +144,7 @@ def test_a_folder_holding_anything_but_a_report_of_beamvals_is_refused_and_kept(
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and err.startswith(f"beamval: {out}: ")
     assert all(f in err for f in foreign) and f"{len(foreign)} file" in err and hint in err
-    assert "another --out" in err and f"move those files out of {out}" in err
+    assert "another --out" in err and f" out of {out}" in err
     assert files_in(out) == before
     assert not list(tmp_path.glob(f".{out.name}.*"))          # refused before a staging folder was made
 

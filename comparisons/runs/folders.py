@@ -127,9 +127,10 @@ def check(folder, kind: Kind) -> Path:
         what = f"is not a folder beamval made for a {kind.title} (its marker {kind.marker} {why}) and holds {files}"
     else:
         what = f"holds {files} not part of the {kind.title} beamval made there"
-    lost = (f"replacing the {kind.title} would delete them" if kind.replaces
-            else f"the {kind.title} would be written among them")
-    fix = f"give another {kind.option}, or move those files out of {folder}"
+    them = "it" if len(foreign) == 1 else "them"
+    lost = (f"replacing the {kind.title} would delete {them}" if kind.replaces
+            else f"the {kind.title} would be written beside {them}")
+    fix = f"give another {kind.option}, or move {them} out of {folder}"
     if record is None and not kind.adopt:
         fix += f" (if it is a {kind.title} of an earlier beamval, delete it by hand)"
     raise FolderError(f"{folder}: {what}; {lost}: {fix}")
