@@ -33,6 +33,10 @@ def _run(args) -> int:
             rest = args.scenes[k + 1:]
             print(f"{path}: {e}" + (f"; not run: {', '.join(rest)}" if rest else ""), file=sys.stderr)
             return e.exit_code
+        except results.ResultWriteError as e:
+            rest = args.scenes[k + 1:]
+            print(f"beamval: {e}" + (f"; not run: {', '.join(rest)}" if rest else ""), file=sys.stderr)
+            return 1
         if res.status != "ok":
             print(f"{path}: {args.model} run stopped at t = {res.t_fail:.6g} s: {res.status}; "
                   f"the {len(res.t)} samples computed so far are in {out}", file=sys.stderr)
@@ -220,43 +224,52 @@ def _study(args) -> int:
 
 def _regress(args) -> int:
     from .runs import baselines
-    folder = Path(args.baselines)
+    folder = Path(args.baselines or baselines.DEFAULT)
     if args.scenes:
-        pairs = [(name, m) for name in args.scenes for m in MODELS]
+        pairs = [(name, m) for name in args.scenes for m in baselines.MODELS]
     else:
-        pairs = sorted((baselines.scene_of(p), p.name.rsplit(".", 2)[1]) for p in folder.glob("*.h5"))
+        pairs = sorted((baselines.scene_of(p), baselines.model_of(p)) for p in folder.glob("*.h5"))
         if not pairs:
-            print(f"beamval regress: no baselines in {folder}; make them with beamval bless SCENE", file=sys.stderr)
+            print(f"beamval regress: no baselines in {folder}; make them with beamval bless SCENE "
+                  "--baselines FOLDER, or give the folder that holds them (--baselines)", file=sys.stderr)
             return 2
     failed = 0
     for name, model in pairs:
-        moved, same_scene = baselines.regress(name, model, folder)
-        note = "" if same_scene else " (the scene's text differs from the baseline's)"
-        label = baselines.key_of(name)
-        if moved:
-            failed += 1
-            print(f"FAIL {label} [{model}]{note}:")
-            for shift in moved:
-                print(f"  {shift.describe()}")
+        check = baselines.regress(name, model, folder)
+        label = f"{baselines.key_of(name)} [{model}]"
+        if check.stale:
+            print(f"FAIL {label}: stale: the scene's text is not the one its baseline was made from; "
+                  f"if the edit is meant, bless it (beamval bless {name})")
+        elif check.shifts:
+            print(f"FAIL {label}:")
         else:
-            print(f"ok   {label} [{model}]{note}")
+            print(f"ok   {label}  (margin {check.margin:.3g})" if math.isfinite(check.margin) else f"ok   {label}")
+        for shift in check.shifts:
+            print(f"  {shift.describe()}")
+        failed += not check.passed
     if failed:
-        print(f"beamval regress: {failed} of {len(pairs)} runs moved beyond their baselines' tolerances; "
-              "if the change is meant, beamval bless the scenes", file=sys.stderr)
+        print(f"beamval regress: {failed} of {len(pairs)} runs moved beyond their baselines' tolerances or are "
+              "stale; if the change is meant, beamval bless the scenes", file=sys.stderr)
         return 1
     return 0
 
 
 def _bless(args) -> int:
     from .runs import baselines
-    for name in args.scenes:
-        for model in MODELS:
-            existed = baselines.path_of(args.baselines, name, model).exists()
-            new, changes = baselines.bless(name, model, args.baselines)
-            state = "what changed:" if changes else "unchanged" if existed else "new"
-            print(f"blessed {baselines.path_of(args.baselines, name, model)}: {state}")
-            for c in changes:
-                print(f"  {c}")
+    args.baselines = args.baselines or baselines.DEFAULT
+    existed = {(baselines.key_of(n), m): baselines.path_of(args.baselines, n, m).exists()
+               for n in args.scenes for m in baselines.MODELS}
+    made = baselines.bless(args.scenes, args.baselines, duration=args.duration,
+                           say=lambda text: print(f"beamval bless: {text}", flush=True))
+    for new, changes in made:
+        path = baselines.path_of(args.baselines, new.scene_name, new.model)
+        state = "what changed:" if changes else "unchanged" if existed[new.scene_name, new.model] else "new"
+        print(f"blessed {path}: {state}")
+        for c in changes:
+            print(f"  {c}")
+        bounds = [d["bound"] for d in new.derivation.values()]
+        print(f"  tolerances: {bounds.count('movement')} of {len(bounds)} columns set by their measured movement, "
+              f"the others by the floor ({baselines.FLOOR:g} of peak), times {baselines.SAFETY:g}")
     return 0
 
 
@@ -343,13 +356,15 @@ def parser() -> argparse.ArgumentParser:
     rg = sub.add_parser("regress", help="run scenes (short versions) and compare both models with their golden "
                                         "baselines; exits 1 naming every quantity that moved beyond its tolerance")
     rg.add_argument("scenes", nargs="*", help="scene files or bundled names (default: every scene with a baseline)")
-    rg.add_argument("--baselines", default=str(Path(__file__).resolve().parent.parent / "tests" / "baselines"),
-                    help="the baselines' folder (default tests/baselines)")
+    rg.add_argument("--baselines", default=None,
+                    help="the baselines' folder (default: the bundled scenes' baselines, shipped with beamval)")
     rg.set_defaults(func=_regress)
     bl = sub.add_parser("bless", help="rewrite the golden baselines of scenes, both models, and print what changed")
     bl.add_argument("scenes", nargs="+", help="scene files or bundled names")
-    bl.add_argument("--baselines", default=str(Path(__file__).resolve().parent.parent / "tests" / "baselines"),
-                    help="the baselines' folder (default tests/baselines)")
+    bl.add_argument("--baselines", default=None,
+                    help="the baselines' folder (default: the bundled scenes' baselines, shipped with beamval)")
+    bl.add_argument("--duration", type=positive_seconds, default=0.1,
+                    help="simulated seconds of each baseline run (default 0.1; a scene that yields later needs more)")
     bl.set_defaults(func=_bless)
     sc = sub.add_parser("scenes", help="list the bundled scenes; their names work wherever a scene file does")
     sc.set_defaults(func=_scenes)
@@ -360,6 +375,9 @@ def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)
+    except results.ResultWriteError as e:       # computed, but not kept: the command failed
+        print(f"beamval: {e}", file=sys.stderr)
+        return 1
     except (SceneError, OptionError, results.ResultError, FolderError) as e:
         print(f"beamval: {e}", file=sys.stderr)
         return 2

@@ -1,4 +1,5 @@
 """Scene files are refused before any computation, with the file, the key and what is allowed."""
+import os
 from pathlib import Path
 
 import pytest
@@ -80,3 +81,20 @@ def test_the_wheel_ships_the_bundled_scenes(tmp_path):
     shipped = {n for n in zipfile.ZipFile(wheel).namelist() if n.startswith("comparisons/scenes/bundled/")}
     assert shipped == {f"comparisons/scenes/bundled/{p.relative_to(SCENES)}" for p in SCENES.rglob("*.toml")}
     assert len(shipped) >= 15
+    from comparisons.runs.baselines import DEFAULT
+    names = zipfile.ZipFile(wheel).namelist()
+    assert {n for n in names if n.startswith("comparisons/baselines/")} == {
+        f"comparisons/baselines/{p.name}" for p in DEFAULT.glob("*.h5")}
+    # a project that pip-installs the suite runs its regression from the installed copy, anywhere
+    site = tmp_path / "site"
+    subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(site), str(wheel)],
+                   check=True, capture_output=True)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    proc = subprocess.run([sys.executable, "-c", "import comparisons, sys; from comparisons.cli import main; "
+                           "print(comparisons.__file__); sys.exit(main(['regress', 'paper_single_elastic']))"],
+                          cwd=elsewhere, env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert proc.stdout.splitlines()[0].startswith(str(site))
+    assert proc.stdout.count("ok   paper_single_elastic") == 2

@@ -1,25 +1,38 @@
 """Golden baselines: a short run of a scene by one model, kept with the tolerance each compared
-quantity may move by, so that CI notices when either model's answer changes.
+quantity may move by, so that CI notices when either model's answer changes, on any machine.
 
-A baseline's tolerances come from measurement, not from a guess: blessing runs the scene twice,
-once as compiled here and once compiled for a generic CPU (``NUMBA_CPU_NAME=generic``: no wide
-vector units, no fused multiply-adds) at another LLVM optimisation level, which changes the
-summation order of the vectorised sums as another machine would.
-Each quantity's tolerance is ``SAFETY`` times the larger of that difference and the round-off floor
-``ROUND_OFF`` of its peak, and is written into the baseline with how it was found.
+A tolerance says how far a quantity may move on another machine, and is measured, not guessed.
+Blessing runs the scene as built here, then once under each of the ``perturbations()`` of what
+differs between machines, each in a process of its own:
+
+- OpenBLAS's kernels for other CPUs (``OPENBLAS_CORETYPE``, every core type this CPU can run) and
+  another thread count (``OPENBLAS_NUM_THREADS``): the FE reference's banded solves and the modal
+  model's invariants go through them;
+- the kernels compiled for a generic CPU at another LLVM optimisation level (``NUMBA_CPU_NAME=
+  generic``: no wide vector units, no fused multiply-adds, other summation orders);
+- numpy with its SIMD dispatch turned off (``NPY_DISABLE_CPU_FEATURES``);
+- the initial state moved by round-off (``nudged``): what any change of rounding anywhere does to
+  a trajectory, which a threshold (a yield event, a step accepted or rejected) may amplify.
+
+Each quantity's tolerance is ``SAFETY`` times the larger of the largest movement under these and
+the floor ``FLOOR`` of its peak, which covers what this machine cannot emulate (wider vector units,
+another compiler of the libraries). The derivation is written into the baseline, movement by
+movement.
 
 The file is one small HDF5 file per scene and model: the samples as one 2-D dataset under a
-Fletcher-32 checksum, the column names, the scene text it was made from, and the tolerances.
+Fletcher-32 checksum, the column names, the scene text it was made from, and the tolerances. The
+bundled scenes' baselines ship with the package (``comparisons/baselines``), so ``beamval regress``
+checks an installed suite as it checks a checkout.
 """
 from __future__ import annotations
 
-import functools
 import json
 import os
+import platform
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import h5py
@@ -29,12 +42,84 @@ from ..quantities import beam_columns
 from ..scenes.reader import Scene, bundled_scenes, hard_scenes, load_scene
 from .results import ResultError, code_sha256, scene_sha256
 
-DEFAULT = Path(__file__).resolve().parent.parent.parent / "tests" / "baselines"
+DEFAULT = Path(__file__).resolve().parent.parent / "baselines"
+MODELS = ("modal", "fem")
 DURATION = 0.1              # s of each scene: enough to reach yielding, short enough for every test run
 SAFETY = 10.0
-ROUND_OFF = 1e-12
+FLOOR = 1e-8                # of a quantity's peak: ten times the largest movement measured at fixed steps, on two CPUs
+ROUND_OFF = 4 * float(np.finfo(float).eps)
 FORMAT = "beamval-baseline"
+FORMAT_VERSION = 2
 
+
+# ---------------------------------------------------------------- what differs between machines
+
+@dataclass(frozen=True)
+class Perturbation:
+    """One way another machine computes differently: environment variables for a process of its
+    own, and whether the initial state is moved by round-off."""
+
+    name: str
+    env: dict = field(default_factory=dict)
+    nudge: bool = False
+    needs_own_cache: bool = False       # compiled code differs: a numba cache of its own
+
+
+# OpenBLAS core types, oldest first, with the CPU flags each needs (x86-64; Linux calls SSE3 "pni")
+OPENBLAS_CORES = (("Prescott", {"pni"}), ("Nehalem", {"sse4_2"}), ("Sandybridge", {"avx"}),
+                  ("Haswell", {"avx2", "fma"}), ("SkylakeX", {"avx512f", "avx512bw", "avx512vl", "avx512dq"}))
+
+
+def cpu_flags() -> set[str]:
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return set()
+    line = next((ln for ln in text.splitlines() if ln.startswith(("flags", "Features"))), "")
+    return set(line.partition(":")[2].split())
+
+
+def numpy_dispatch() -> list[str]:
+    """The SIMD targets numpy dispatches to on this CPU (beyond its compiled baseline)."""
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    return [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
+
+
+def perturbations() -> list[Perturbation]:
+    """The perturbations this machine can run (a core type the CPU lacks would die of an illegal
+    instruction, so only those it can run are listed)."""
+    out = []
+    if platform.machine().lower() in ("x86_64", "amd64"):
+        flags = cpu_flags()
+        out += [Perturbation(f"openblas-{core}", {"OPENBLAS_CORETYPE": core})
+                for core, needs in OPENBLAS_CORES if needs <= flags]
+    threads = os.environ.get("OPENBLAS_NUM_THREADS", "")
+    out.append(Perturbation("openblas-threads", {"OPENBLAS_NUM_THREADS": "2" if threads == "1" else "1"}))
+    other_opt = "3" if os.environ.get("NUMBA_OPT", "3") == "1" else "1"
+    out.append(Perturbation("numba-generic-cpu", {"NUMBA_CPU_NAME": "generic", "NUMBA_OPT": other_opt},
+                            needs_own_cache=True))
+    dispatch = numpy_dispatch()
+    if dispatch:
+        out.append(Perturbation("numpy-no-simd", {"NPY_DISABLE_CPU_FEATURES": " ".join(dispatch)}))
+    out.append(Perturbation("initial-state-round-off", nudge=True))
+    return out
+
+
+def nudged(scene: Scene) -> Scene:
+    """The scene with its initial state moved by a few units of round-off: every beam's initial
+    angle and every clamp's initial rotation (a static scene has no initial state: its loads)."""
+    if scene.analysis.static:
+        loads = tuple(replace(ld, force=tuple(f * (1 + ROUND_OFF) for f in ld.force), moment=ld.moment * (1 + ROUND_OFF))
+                      for ld in scene.loads)
+        return replace(scene, loads=loads)
+    beams = tuple(replace(b, initial_angle=b.initial_angle + ROUND_OFF * max(1.0, abs(b.initial_angle)))
+                  for b in scene.beams)
+    joints = tuple(replace(j, rotation={**j.rotation, "theta0": j.rotation.get("theta0", 0.0) + ROUND_OFF})
+                   if j.rotation else j for j in scene.joints)
+    return replace(scene, beams=beams, joints=joints)
+
+
+# ---------------------------------------------------------------- runs
 
 def short(scene: Scene, duration: float = DURATION) -> Scene:
     if scene.analysis.static:
@@ -48,53 +133,80 @@ def columns(scene: Scene) -> list[str]:
                                   static=scene.analysis.static)]
 
 
-def compute(scene: Scene, model: str) -> tuple[np.ndarray, np.ndarray]:
-    """(t, samples by column) of a short run, in this process."""
+def fixed_steps(step: float) -> dict:
+    """The modal model's options for steps of ``step`` s, every one accepted: no error ratio near 1
+    decides whether a step is taken, so a change in the last bit stays a change in the last bits
+    instead of another step sequence (which moves an elasto-plastic run by 1e-4 of its peak)."""
+    return {"rtol": 1.0, "atol": 1.0, "max_step": step} if step > 0 else {}
+
+
+def compute(scene: Scene, model: str, duration: float = DURATION, nudge: bool = False,
+            step: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(t, samples by column) of a short run, in this process, at fixed steps of ``step`` s if > 0."""
     from .run import RUNNERS
-    s = short(scene)
-    res = RUNNERS[model](s)
+    s = short(nudged(scene) if nudge else scene, duration)
+    res = RUNNERS[model](s, **fixed_steps(step))
     if res.status != "ok":
         raise ResultError(scene.path, f"the {model} run for its baseline stopped: {res.status}")
     return np.asarray(res.t), np.column_stack([res.series[c] for c in columns(scene)])
 
 
-_OTHER_BUILD = r"""
-import sys, numpy as np
+def step_for(scene: Scene, model: str, duration: float = DURATION) -> float:
+    """The fixed step of a baseline run: half the mean step the scene's own options take, so that
+    stability and accuracy follow the scene, made a whole fraction of the output interval; 0 (the
+    scene's own stepping) for the FE reference, whose steps are fixed already, for static scenes
+    and for the implicit Radau integrator, whose Newton iterations the error tolerance steers."""
+    if model != "modal" or scene.analysis.static:
+        return 0.0
+    from .run import RUNNERS
+    s = short(scene, duration)
+    res = RUNNERS[model](s)
+    if res.metadata.get("options", {}).get("integrator") == "radau" or not res.stats.get("steps"):
+        return 0.0
+    mean = s.duration / res.stats["steps"]
+    return s.output_interval / int(np.ceil(2.0 * s.output_interval / mean))
+
+
+_PERTURBED = r"""
+import json, sys, numpy as np
 from comparisons.runs.baselines import compute
 from comparisons.scenes.reader import load_scene
-t, x = compute(load_scene(sys.argv[1]), sys.argv[2])
-np.save(sys.argv[3], x)
+jobs, nudge, out = json.loads(sys.argv[1]), sys.argv[2] == "1", sys.argv[3]
+np.savez(out, *[compute(load_scene(scene), model, duration, nudge, step)[1] for scene, model, duration, step in jobs])
 """
 
 
-@functools.lru_cache(maxsize=1)
-def _other_build_folder() -> tempfile.TemporaryDirectory:
-    """One folder, and so one compile of the other build, per process (per bless command)."""
-    return tempfile.TemporaryDirectory(prefix="beamval-other-build-")
+def compute_perturbed(jobs: list[tuple[str, str, float, float]], p: Perturbation, folder) -> list[np.ndarray]:
+    """The samples of every (scene path, model, duration, step) under one perturbation, in one process."""
+    env = {**os.environ, **p.env}
+    if p.needs_own_cache:                   # kept between bless commands: numba checks its entries' sources
+        env["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(), f"beamval-numba-{p.name}")
+    out = os.path.join(folder, f"{p.name}.npz")
+    proc = subprocess.run([sys.executable, "-c", _PERTURBED, json.dumps(jobs), "1" if p.nudge else "0", out],
+                          env=env, capture_output=True, text=True)
+    if proc.returncode != 0:
+        last = (proc.stderr.strip().splitlines() or ["(no output)"])[-1]
+        raise ResultError(jobs[0][0], f"the runs under the perturbation {p.name} ({p.env or 'nudged'}) failed "
+                                      f"(exit {proc.returncode}): {last}")
+    with np.load(out) as z:
+        return [z[f"arr_{k}"] for k in range(len(jobs))]
 
 
-def compute_other_build(scene_path: str, model: str) -> np.ndarray:
-    """The same run compiled for a generic CPU at another optimisation level, in a process with a
-    cache of its own."""
-    folder = _other_build_folder().name
-    env = {**os.environ, "NUMBA_OPT": "1" if os.environ.get("NUMBA_OPT", "3") != "1" else "3",
-           "NUMBA_CPU_NAME": "generic", "NUMBA_CACHE_DIR": os.path.join(folder, "cache")}
-    out = os.path.join(folder, f"{model}.npy")
-    subprocess.run([sys.executable, "-c", _OTHER_BUILD, scene_path, model, out], check=True, env=env,
-                   capture_output=True)
-    return np.load(out)
-
+# ---------------------------------------------------------------- files
 
 @dataclass
 class Baseline:
     scene_name: str
     model: str
     scene_text: str
+    duration: float
+    step: float                     # s, the modal model's fixed step (0: the scene's own stepping)
     t: np.ndarray
     columns: list
     samples: np.ndarray
     tolerance: dict                 # column -> absolute tolerance
-    derivation: dict                # column -> {"build_difference", "peak"}
+    derivation: dict                # column -> {"peak", "movement": {perturbation: size}, "largest", "bound"}
+    machine: dict = field(default_factory=dict)
 
 
 def key_of(scene_arg: str) -> str:
@@ -111,60 +223,121 @@ def scene_of(path) -> str:
     return Path(path).name.rsplit(".", 2)[0].replace("--", "/")
 
 
+def model_of(path) -> str:
+    return Path(path).name.rsplit(".", 2)[1]
+
+
+def this_machine() -> dict:
+    """What the baseline's movements were measured on."""
+    import numba
+    import scipy
+    model = next((ln.partition(":")[2].strip() for ln in _cpuinfo_lines() if ln.startswith("model name")),
+                 platform.processor() or platform.machine())
+    return {"cpu": model, "machine": platform.machine(), "python": platform.python_version(),
+            "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__}
+
+
+def _cpuinfo_lines() -> list[str]:
+    try:
+        return Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return []
+
+
 def write(b: Baseline, folder) -> Path:
+    """Write baseline ``b`` into ``folder``, whole or not at all; ResultWriteError if it cannot be."""
+    from .files import hdf5_image, memory_hdf5, why_not_written, write_atomic
+    from .results import ResultWriteError
+
     path = path_of(folder, b.scene_name, b.model)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".part")
-    os.close(fd)
-    with h5py.File(tmp, "w") as f:
-        f.attrs.update(format=FORMAT, scene=b.scene_name, model=b.model, scene_sha256=scene_sha256(b.scene_text),
-                       code_sha256=code_sha256(), columns=json.dumps(b.columns), tolerance=json.dumps(b.tolerance),
-                       derivation=json.dumps(b.derivation), safety=SAFETY, round_off=ROUND_OFF)
+    with memory_hdf5(path.name) as f:
+        f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, scene=b.scene_name, model=b.model,
+                       scene_sha256=scene_sha256(b.scene_text), code_sha256=code_sha256(), duration=b.duration,
+                       step=b.step, columns=json.dumps(b.columns), tolerance=json.dumps(b.tolerance),
+                       derivation=json.dumps(b.derivation), machine=json.dumps(b.machine),
+                       safety=SAFETY, floor=FLOOR,
+                       rule="tolerance = safety x max(largest movement under the perturbations, floor x peak)")
         f.create_dataset("scene.toml", data=np.frombuffer(b.scene_text.encode(), np.uint8), fletcher32=True)
         f.create_dataset("t", data=b.t, fletcher32=True)
         f.create_dataset("samples", data=b.samples, fletcher32=True)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)              # as a file made by open(), not mkstemp's private one
-    os.replace(tmp, path)
-    return path
+        image = hdf5_image(f)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return write_atomic(path, image)
+    except OSError as e:
+        raise ResultWriteError(path, f"cannot be written, so the baseline is not blessed {why_not_written(e, folder)}, "
+                                     "or give another folder (--baselines)") from None
 
 
 def read(path) -> Baseline:
     try:
         with h5py.File(path, "r") as f:
-            if f.attrs.get("format") != FORMAT:
-                raise ResultError(path, f"is not a {FORMAT} file")
             a = f.attrs
-            return Baseline(a["scene"], a["model"], bytes(f["scene.toml"][()]).decode(), f["t"][()],
-                            json.loads(a["columns"]), f["samples"][()], json.loads(a["tolerance"]),
-                            json.loads(a["derivation"]))
+            if a.get("format") != FORMAT:
+                raise ResultError(path, f"is not a {FORMAT} file")
+            if a.get("format_version") != FORMAT_VERSION:
+                raise ResultError(path, f"is a baseline of format version {a.get('format_version', 1)}, whose "
+                                        f"tolerances were not measured across machines; bless the scene again")
+            return Baseline(a["scene"], a["model"], bytes(f["scene.toml"][()]).decode(), float(a["duration"]),
+                            float(a["step"]), f["t"][()], json.loads(a["columns"]), f["samples"][()], json.loads(a["tolerance"]),
+                            json.loads(a["derivation"]), json.loads(a["machine"]))
     except OSError as e:
         raise ResultError(path, f"cannot be read as a baseline ({e}); bless the scene again") from None
 
 
-def bless(scene_name: str, model: str, folder=DEFAULT) -> tuple[Baseline, list[str]]:
-    """A new baseline of the scene as it is now, and what changed against the old one, if any."""
-    scene = load_scene(scene_name)
-    t, x = compute(scene, model)
-    other = compute_other_build(str(scene.path), model)
-    cols = columns(scene)
+# ---------------------------------------------------------------- bless and regress
+
+def derive(x: np.ndarray, moved: dict[str, np.ndarray], cols: list[str]) -> tuple[dict, dict]:
+    """Each column's tolerance from its peak and its movement under each perturbation."""
     tolerance, derivation = {}, {}
     for k, c in enumerate(cols):
         peak = float(np.max(np.abs(x[:, k])))
-        diff = float(np.max(np.abs(x[:, k] - other[:, k])))
-        tolerance[c] = SAFETY * max(diff, ROUND_OFF * peak, 1e-300)
-        derivation[c] = {"build_difference": diff, "peak": peak}
-    new = Baseline(key_of(scene_name), model, scene.text, t, cols, x, tolerance, derivation)
-    changes = []
-    old_path = path_of(folder, scene_name, model)
-    if old_path.exists():
-        old = read(old_path)
-        changes = [s.describe() for s in shifts(old, new.t, new.samples, new.columns)]
-        if scene_sha256(old.scene_text) != scene_sha256(scene.text):
-            changes.insert(0, "the scene text changed")
-    write(new, folder)
-    return new, changes
+        movement = {name: float(np.max(np.abs(other[:, k] - x[:, k]))) for name, other in moved.items()}
+        largest = max(movement, key=movement.get) if movement else None
+        bound = max(movement[largest] if largest else 0.0, FLOOR * peak)
+        tolerance[c] = SAFETY * max(bound, 1e-300)
+        derivation[c] = {"peak": peak, "movement": movement, "largest": largest,
+                         "bound": "movement" if largest and movement[largest] >= FLOOR * peak else "floor"}
+    return tolerance, derivation
+
+
+def bless(scene_names, folder=DEFAULT, models=MODELS, duration: float = DURATION,
+          perturbations_run=None, say=lambda text: None) -> list[tuple[Baseline, list[str]]]:
+    """New baselines of the scenes as they are now, both models, and what changed against the old
+    ones. Every perturbation runs every scene in one process of its own."""
+    scenes = {name: load_scene(name) for name in scene_names}
+    pairs = [(name, m) for name in scene_names for m in models]
+    steps = {(name, m): step_for(scenes[name], m, duration) for name, m in pairs}
+    runs = {(name, m): compute(scenes[name], m, duration, step=steps[name, m]) for name, m in pairs}
+    jobs = [(str(scenes[name].path), m, duration, steps[name, m]) for name, m in pairs]
+    moved = {pair: {} for pair in pairs}
+    with tempfile.TemporaryDirectory(prefix="beamval-bless-") as tmp:
+        for p in perturbations_run if perturbations_run is not None else perturbations():
+            say(f"running {len(jobs)} runs under {p.name} {p.env or '(initial state nudged)'}")
+            for pair, samples in zip(pairs, compute_perturbed(jobs, p, tmp)):
+                moved[pair][p.name] = samples
+    machine = this_machine()
+    out = []
+    for name, m in pairs:
+        scene, (t, x) = scenes[name], runs[name, m]
+        cols = columns(scene)
+        tolerance, derivation = derive(x, moved[name, m], cols)
+        new = Baseline(key_of(name), m, scene.text, float(duration), steps[name, m], t, cols, x, tolerance,
+                       derivation, machine)
+        changes = []
+        old_path = path_of(folder, name, m)
+        if old_path.exists():
+            try:
+                old = read(old_path)
+            except ResultError as e:
+                changes = [f"the old baseline is not comparable: {e.message}"]
+            else:
+                changes = [s.describe() for s in shifts(old, new.t, new.samples, new.columns)]
+                if scene_sha256(old.scene_text) != scene_sha256(scene.text):
+                    changes.insert(0, "the scene text changed")
+        write(new, folder)
+        out.append((new, changes))
+    return out
 
 
 @dataclass
@@ -199,13 +372,35 @@ def shifts(base: Baseline, t, samples, cols, all_columns: bool = True) -> list[S
     return out
 
 
-def regress(scene_name: str, model: str, folder=DEFAULT) -> tuple[list[Shift], bool]:
-    """The columns of the scene as it is now that moved beyond their baseline's tolerance, and
-    whether the scene's text is the one the baseline was made from."""
+@dataclass
+class Check:
+    """One scene and model against its baseline."""
+
+    scene: str
+    model: str
+    shifts: list
+    stale: bool                     # the scene's text is not the one the baseline was made from
+    margin: float                   # the smallest tolerance / movement over the columns (inf: nothing moved)
+
+    @property
+    def passed(self) -> bool:
+        return not self.shifts and not self.stale
+
+
+def regress(scene_name: str, model: str, folder=DEFAULT, scene: Scene | None = None) -> Check:
+    """The scene as it is now (or ``scene``, an edited one) against its baseline."""
     path = path_of(folder, scene_name, model)
     if not path.exists():
         raise ResultError(path, f"no baseline; make one with: beamval bless {scene_name}")
     base = read(path)
-    scene = load_scene(scene_name)
-    t, x = compute(scene, model)
-    return shifts(base, t, x, columns(scene), all_columns=False), scene_sha256(scene.text) == scene_sha256(base.scene_text)
+    scene = scene or load_scene(scene_name)
+    t, x = compute(scene, model, base.duration, step=base.step)
+    cols = columns(scene)
+    margin = np.inf
+    if len(t) == len(base.t):
+        for c in base.columns:
+            if c in cols:
+                d = float(np.max(np.abs(x[:, cols.index(c)] - base.samples[:, base.columns.index(c)])))
+                margin = min(margin, base.tolerance[c] / d if d > 0 else np.inf)
+    return Check(base.scene_name, model, shifts(base, t, x, cols, all_columns=False),
+                 scene_sha256(scene.text) != scene_sha256(base.scene_text), float(margin))
