@@ -7,10 +7,46 @@ from pathlib import Path
 os.environ.setdefault("NUMBA_OPT", "1")
 os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(__file__).resolve().parent.parent / ".numba-cache-tests"))
 
+import subprocess
+import sys
+import time
+
 import numpy as np
 import pytest
 
 from modal_model import Beam
+
+# Scenes that call every kernel of a model between them: a chain, plasticity, a clamp, statics.
+COMPILE_SCENES = ("paper_double_epp", "hard/spin_up_epp", "cantilever_end_moment_epp")
+_COMPILE = r"""
+import sys
+from dataclasses import replace
+from comparisons.runs.run import RUNNERS
+from comparisons.scenes.reader import load_scene
+for name in sys.argv[2:]:
+    scene = load_scene(name)
+    RUNNERS[sys.argv[1]](replace(scene, duration=2 * scene.output_interval, picture_times=()))
+"""
+_compiled_in = []
+
+
+def pytest_sessionstart(session):
+    """Compile (or load) both models' kernels once, side by side, into the tests' cache before any
+    test runs: every test, and every process a test starts, then loads them instead of compiling
+    them in turn (on two cores a cold compile of one model takes about 20 s)."""
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen([sys.executable, "-c", _COMPILE, model, *COMPILE_SCENES])
+             for model in ("modal", "fem")]
+    if any(p.wait() for p in procs):
+        raise pytest.UsageError("compiling the models' kernels failed (see above)")
+    _compiled_in.append(time.perf_counter() - t0)
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _compiled_in:
+        terminalreporter.write_line(f"the models' kernels compiled or loaded in {_compiled_in[0]:.1f} s "
+                                    f"(cache {os.environ['NUMBA_CACHE_DIR']})")
+
 
 PAPER = dict(length=1.0, width=0.004, height=0.004, youngs_modulus=2.1e11, density=7800.0)
 

@@ -83,7 +83,10 @@ def test_a_signal_keeps_the_samples_computed_so_far(tmp_path, model, signum, dur
     assert 0 < shown <= partial.t[-1] < duration
     assert partial.t_fail == pytest.approx(partial.t[-1], abs=scene_interval(path))
 
-    _, full = run_scene(load_scene(path), model, out=tmp_path / f"full.{model}.h5", progress=False)
+    # the uninterrupted run, as far as the partial one and a little more: the same steps up to there
+    scene = load_scene(path)
+    beyond = float(partial.t[-1]) + 20 * scene.output_interval
+    _, full = run_scene(replace(scene, duration=beyond), model, out=tmp_path / f"full.{model}.h5", progress=False)
     assert full.ok
     n = len(partial.t)
     assert n < len(full.t)
