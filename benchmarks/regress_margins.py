@@ -13,10 +13,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
-import tempfile
 import time
 
 from comparisons.runs import baselines
@@ -42,12 +40,9 @@ def main(argv=None) -> int:
     p.add_argument("--baselines", default=str(baselines.DEFAULT))
     args = p.parse_args(argv)
     failed = 0
-    cache = tempfile.TemporaryDirectory(prefix="beamval-margins-")
     print(f"{'perturbation':28s} {'runs':>4s} {'passed':>6s} {'smallest margin':>16s}  where   (wall s)")
     for pert in [baselines.Perturbation("as built", {})] + baselines.perturbations():
-        env = {**os.environ, **pert.env}
-        if pert.needs_own_cache:
-            env["NUMBA_CACHE_DIR"] = os.path.join(cache.name, pert.name)
+        env = baselines.environment(pert)
         t0 = time.perf_counter()
         proc = subprocess.run([sys.executable, "-c", CHECK, args.baselines, "1" if pert.nudge else "0"],
                               env=env, capture_output=True, text=True)

@@ -8,3 +8,4 @@ py=${PYTHON:-.venv/bin/python}
 "$py" -m comparisons.cli bench --model fem --json results/bench_fem.json
 "$py" benchmarks/bench_start.py
 "$py" benchmarks/study_figures.py
+"$py" benchmarks/regress_margins.py

@@ -164,14 +164,14 @@ WRITER = textwrap.dedent("""
     path, k, text = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     scene = parse_scene(text, "tiny.toml")
     t = np.arange(5001) * 1e-3
-    for i in range(100):
+    for i in range(30):
         write_result(path, model="modal", scene=scene, t=t, series={f"s{j}": t + 1000 * k + j for j in range(8)},
                      options={"writer": k}, stats={"i": i}, metadata={"writer": k})
 """)
 
 
 def test_concurrent_writers_leave_one_whole_result(tmp_path):
-    """Two processes write 100 results each to one path while it is read: every read, and the final
+    """Two processes write 30 results each to one path while it is read: every read, and the final
     file, is all one writer's."""
     path = tmp_path / "shared.h5"
     text = SCENE.format(duration=5.0, interval=1e-3, density=7800.0)

@@ -105,6 +105,14 @@ def perturbations() -> list[Perturbation]:
     return out
 
 
+def environment(p: Perturbation) -> dict:
+    """The environment of a process that runs under ``p``."""
+    env = {**os.environ, **p.env}
+    if p.needs_own_cache:                   # kept between commands: numba checks its entries' sources
+        env["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(), f"beamval-numba-{p.name}")
+    return env
+
+
 def nudged(scene: Scene) -> Scene:
     """The scene with its initial state moved by a few units of round-off: every beam's initial
     angle and every clamp's initial rotation (a static scene has no initial state: its loads)."""
@@ -178,9 +186,7 @@ np.savez(out, *[compute(load_scene(scene), model, duration, nudge, step)[1] for 
 
 def compute_perturbed(jobs: list[tuple[str, str, float, float]], p: Perturbation, folder) -> list[np.ndarray]:
     """The samples of every (scene path, model, duration, step) under one perturbation, in one process."""
-    env = {**os.environ, **p.env}
-    if p.needs_own_cache:                   # kept between bless commands: numba checks its entries' sources
-        env["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(), f"beamval-numba-{p.name}")
+    env = environment(p)
     out = os.path.join(folder, f"{p.name}.npz")
     proc = subprocess.run([sys.executable, "-c", _PERTURBED, json.dumps(jobs), "1" if p.nudge else "0", out],
                           env=env, capture_output=True, text=True)
