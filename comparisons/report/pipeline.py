@@ -23,8 +23,10 @@ from pathlib import Path
 
 from ..metrics import compare
 from ..runs import folders
+from ..runs.files import why_not_written
 from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import read_pair
+from ..runs.results import ResultWriteError
 from ..scenes.reader import Scene, load_scene
 from .claims import paper_claims
 from . import html
@@ -59,7 +61,8 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
     once every page is written: a report never mixes new pages with stale ones. A scene whose
     runs or page fail shows as failed, with the reason, on the index and on its page. If the
     build itself stops (an interrupt), the old report stays as it was and what was made so far
-    is kept in the fresh folder, whose name is printed.
+    is kept in the fresh folder, whose name is printed; a disk that cannot take the report (an
+    OSError: full, read-only, failing) removes the fresh folder and raises ResultWriteError.
 
     ``out_dir`` must not exist, be empty or hold only a report that beamval made there, as its
     marker says (runs/folders.py): anything else is refused (folders.FolderError) before any run,
@@ -78,6 +81,11 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
     try:
         pages = _build_into(staging, scenes, jobs, progress, force, t0)
         folders.mark(staging, REPORT)
+    except OSError as e:                       # a full or failing disk: a report it cannot finish is not kept
+        shutil.rmtree(staging, ignore_errors=True)
+        raise ResultWriteError(final, f"cannot be written, so the report and its runs are lost "
+                                      f"{why_not_written(e, final.parent)}, or choose another folder (--out); "
+                                      f"{final} is as it was") from None
     except BaseException:
         print(f"beamval report: stopped; {final} is as it was, and what was made so far is in {staging}",
               file=sys.stderr)
@@ -194,5 +202,11 @@ def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool 
     except Exception as e:
         page = ScenePage(scene, page.file, None, outcomes, f"the page could not be made: {type(e).__name__}: {e}")
         text = scene_html(page, out / "data")
-    (out / page.file).write_text(text)
+    try:
+        (out / page.file).write_text(text)
+    except OSError as e:
+        # build writes a missing page again in its own process, where a disk that cannot take it
+        # stops the report with one message; raised here, it would come through the worker pool
+        (out / page.file).unlink(missing_ok=True)
+        return page.file, f"the page could not be written ({e.strerror or e})"
     return page.file, page.problem if page.comparison is None else ""

@@ -19,6 +19,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from .results import ResultError
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM, raised in the main process like an interrupt, so that the same path stops the workers."""
     signum = signal.SIGTERM
@@ -58,6 +61,7 @@ class Outcome:
     t_end: float
     wall_time: float
     message: str = ""
+    error: Exception | None = None      # a ResultError (file refused or not written), for a caller to raise
 
 
 def _single_threaded_env() -> None:
@@ -102,8 +106,10 @@ def _run(task: Task, queue) -> Outcome:
         return Outcome(task, res.status, t_end, time.perf_counter() - t0,
                        "" if res.status == "ok" else f"stopped at t = {res.t_fail:.6g} s: {res.status}")
     except Exception as e:                                   # reported in the report, never hidden
-        return Outcome(task, f"error: {type(e).__name__}", 0.0, time.perf_counter() - t0,
-                       "".join(traceback.format_exception_only(type(e), e)).strip())
+        # a result file's error names the file and the fix; any other is a bug, shown with its type
+        known = e if isinstance(e, ResultError) else None
+        message = str(e) if known else "".join(traceback.format_exception_only(type(e), e))
+        return Outcome(task, f"error: {type(e).__name__}", 0.0, time.perf_counter() - t0, message.strip(), known)
 
 
 def _compile(scene_paths: list[str], model: str) -> float:

@@ -15,8 +15,9 @@ Layout (format version 2):
 Every dataset carries HDF5's Fletcher-32 checksum per chunk, and ``attrs_sha256`` is the
 sha256 of every attribute and of the list of objects with their shapes, so damage to the
 data, the attributes or the layout is found when the file is read, not taken for numbers.
-A file is written under a unique temporary name in its folder and renamed into place:
-readers and concurrent writers only ever see a whole file.
+A file is made in memory and written in one piece under a unique temporary name in its folder,
+then renamed into place (files.write_atomic): readers and concurrent writers only ever see a
+whole file, and a full or failing disk leaves no partial one.
 """
 from __future__ import annotations
 
@@ -25,7 +26,6 @@ import hashlib
 import importlib
 import json
 import os
-import secrets
 import tempfile
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
@@ -36,6 +36,7 @@ import numpy as np
 
 from ..quantities import ENERGIES, SECTION4, TIP
 from . import snapshots as snapshot_layout
+from .files import hdf5_image, memory_hdf5, why_not_written, write_atomic
 
 FORMAT = "beamval-result"
 FORMAT_VERSION = 2
@@ -52,6 +53,11 @@ class ResultError(ValueError):
 
     def __reduce__(self):                    # raised in report worker processes and sent back
         return type(self), (self.path, self.message)
+
+
+class ResultWriteError(ResultError):
+    """What was computed could not be written (a full, read-only or failing disk): the command
+    fails (exit 1), where a refused input (ResultError, exit 2) is the caller's to fix."""
 
 
 # the code a result depends on: the models, and the harness's path from a scene to a result file
@@ -153,65 +159,45 @@ def _attrs_digest(f: h5py.File) -> str:
 def write_result(path, *, model: str, scene, t, series: dict, options: dict, stats: dict, metadata: dict,
                  status: str = "ok", t_fail=None, snapshots: dict | None = None,
                  analysis: str = "dynamic", validity: str = "valid") -> Path:
-    """Write a whole result file at ``path``; when two runs write the same path, the later wins whole."""
+    """Write a whole result file at ``path``; when two runs write the same path, the later wins whole.
+
+    The file is made in memory and written in one piece (files.write_atomic): a folder that cannot
+    take it raises ResultWriteError, naming the path and the reason, and leaves no partial file."""
     if analysis not in ANALYSES:
         raise ValueError(f"unknown analysis {analysis!r}; one of {', '.join(ANALYSES)}")
     path = Path(path)
+    with memory_hdf5(path.name) as f:
+        f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, model=model, version=suite_version(),
+                       code_sha256=code_sha256(),
+                       analysis=analysis, scene=scene.name, scene_path=str(scene.path), title=scene.title,
+                       scene_sha256=scene_sha256(scene.text), duration=float(scene.duration),
+                       output_interval=float(scene.output_interval), status=status, validity=validity,
+                       t_fail=np.nan if t_fail is None else float(t_fail))
+        root = _Checksummed(f)
+        root.create_dataset("scene.toml", np.frombuffer(scene.text.encode(), dtype=np.uint8))
+        g = f.create_group("options")
+        g.attrs["json"] = json.dumps(options)
+        for k, v in options.items():
+            g.attrs[k] = v if not isinstance(v, (list, tuple)) else np.asarray(v)
+        s = f.create_group("stats")
+        for k, v in stats.items():
+            s.attrs[k] = v
+        f.create_group("metadata").attrs["json"] = json.dumps(metadata, default=str)
+        root.create_dataset("t", np.asarray(t, float))
+        ser = root.create_group("series")
+        for k, v in series.items():
+            ser.create_dataset(k, np.asarray(v, float))
+        if snapshots:
+            snapshot_layout.write(root.create_group("snapshots"), snapshots)
+        f.attrs[DIGEST_ATTR] = _attrs_digest(f)
+        image = hdf5_image(f)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, image)
     except OSError as e:
-        raise ResultError(path, f"its folder cannot be created ({e.strerror}); choose another output path") from None
-    # a name of its own: two writers of one path must not share (or lock) one temporary file
-    tmp = path.parent / f"{path.name}.{os.getpid()}.{secrets.token_hex(6)}.part"
-    try:
-        with h5py.File(tmp, "x") as f:
-            f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, model=model, version=suite_version(),
-                           code_sha256=code_sha256(),
-                           analysis=analysis, scene=scene.name, scene_path=str(scene.path), title=scene.title,
-                           scene_sha256=scene_sha256(scene.text), duration=float(scene.duration),
-                           output_interval=float(scene.output_interval), status=status, validity=validity,
-                           t_fail=np.nan if t_fail is None else float(t_fail))
-            root = _Checksummed(f)
-            root.create_dataset("scene.toml", np.frombuffer(scene.text.encode(), dtype=np.uint8))
-            g = f.create_group("options")
-            g.attrs["json"] = json.dumps(options)
-            for k, v in options.items():
-                g.attrs[k] = v if not isinstance(v, (list, tuple)) else np.asarray(v)
-            s = f.create_group("stats")
-            for k, v in stats.items():
-                s.attrs[k] = v
-            f.create_group("metadata").attrs["json"] = json.dumps(metadata, default=str)
-            root.create_dataset("t", np.asarray(t, float))
-            ser = root.create_group("series")
-            for k, v in series.items():
-                ser.create_dataset(k, np.asarray(v, float))
-            if snapshots:
-                snapshot_layout.write(root.create_group("snapshots"), snapshots)
-            f.attrs[DIGEST_ATTR] = _attrs_digest(f)
-        _fsync(tmp)
-        os.replace(tmp, path)
-    except BaseException as e:
-        tmp.unlink(missing_ok=True)
-        if isinstance(e, OSError):
-            raise ResultError(path, f"cannot be written ({e}); check the folder's space and permissions, "
-                                    "or choose another output path") from None
-        raise
-    _fsync(path.parent)
+        raise ResultWriteError(path, f"cannot be written, so the {len(t)} samples computed are lost "
+                                     f"{why_not_written(e, path.parent)}, or choose another output path") from None
     return path
-
-
-def _fsync(path: Path) -> None:
-    """Data on disk before the rename (and the rename itself), so a crash leaves the old file or the new."""
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass                               # some file systems cannot sync a folder
-    finally:
-        os.close(fd)
 
 
 # ---------------------------------------------------------------- reading

@@ -10,7 +10,8 @@ import json
 from dataclasses import asdict, is_dataclass
 
 from . import snapshots
-from .results import check_writable, write_result
+from .files import why_not_written, write_atomic
+from .results import ResultWriteError, check_writable, write_result
 from ..scenes.reader import Scene
 from ..scenes.to_fem import fem_options, run_fem
 from ..scenes.to_modal import run_modal
@@ -133,8 +134,23 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides):
                         snapshots=shapes, analysis=scene.analysis.type,
                         validity=getattr(result, "validity", "valid"))
     if model == "fem" and getattr(result, "snapshots", None):
-        from fem_reference import write_xdmf
-        # frames 10 ms apart are plenty to watch in ParaView and cost a tenth of writing every sample
-        stride = max(1, round(XDMF_FRAME_INTERVAL / scene.output_interval))
-        write_xdmf(result, path.parent, path.stem + ".mesh", stride=stride)   # its own .h5 beside the result
+        _write_xdmf(result, scene, path)
     return path, result
+
+
+def _write_xdmf(result, scene, path: Path):
+    """The FE run's ParaView files beside its result, STEM.mesh.xdmf and the STEM.mesh.h5 it points
+    into: both whole, or neither (ResultWriteError; the result file itself is kept)."""
+    from fem_reference.xdmf import xdmf_files
+    # frames 10 ms apart are plenty to watch in ParaView and cost a tenth of writing every sample
+    stride = max(1, round(XDMF_FRAME_INTERVAL / scene.output_interval))
+    files = {path.parent / name: data for name, data in xdmf_files(result, path.stem + ".mesh", stride).items()}
+    written = []
+    for target, data in files.items():
+        try:
+            written.append(write_atomic(target, data))
+        except OSError as e:
+            for done in written:               # an .xdmf without its .h5, or the reverse, shows nothing
+                done.unlink(missing_ok=True)
+            raise ResultWriteError(target, f"cannot be written, so the run's ParaView files are not kept "
+                                           f"{why_not_written(e, path.parent)}; the result itself is in {path}") from None

@@ -10,7 +10,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from ..runs.files import why_not_written, write_atomic
 from ..runs.parallel import Outcome, Task
+from ..runs.results import ResultWriteError
 
 
 def run_to_bytes(task: Task) -> tuple[Outcome, bytes]:
@@ -29,14 +31,12 @@ def run_to_bytes(task: Task) -> tuple[Outcome, bytes]:
 
 
 def _write(path: Path, data: bytes):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".part")
-    with os.fdopen(fd, "wb") as f:
-        f.write(data)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)              # as a file made by open(), not mkstemp's private one
-    os.replace(tmp, path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_atomic(path, data)
+    except OSError as e:
+        raise ResultWriteError(path, f"cannot be written, so the run computed on the cluster is lost "
+                                     f"{why_not_written(e, path.parent)}, or choose another folder") from None
 
 
 def run_on_dask(tasks: list[Task], address, progress: bool = True) -> list[Outcome]:

@@ -108,6 +108,9 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
                                 jobs=min(jobs, len(tasks)), progress=progress)
     failures = [f"{p.label}: {o.message}" for p, o in zip(todo, outcomes) if o.status.startswith("error")]
     broken = {p for p, o in zip(todo, outcomes) if o.status.startswith("error")}
+    for p, o in zip(todo, outcomes):
+        if p == reference and o.error is not None:
+            raise o.error              # nothing can be judged: why its file is missing, not that it is
     ref = read_result(reference_file) if reference_file else read_result(place(reference))
     study = Study(scene, reference, [], [], failures=failures, reference_wall_s=float(ref.stats.get("wall_time", math.nan)),
                   paths={"reference": Path(reference_file) if reference_file else place(reference)})
