@@ -6,7 +6,6 @@ Each family maps reference coordinates x in [0, l] to an array of shape
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
 
 TRANSVERSE_FAMILIES = ("simply-supported", "cantilever")
 AXIAL_FAMILIES = ("fixed-free",)
@@ -26,13 +25,30 @@ def fixed_free_rod(x, length, n):
     return np.sin(kx), np.cos(kx) * k, -np.sin(kx) * k**2
 
 
+# beta_k l of the clamped-free beam, k = 1 .. 40 (options.MAX_MODES): the roots of 1 + cos z cosh z = 0,
+# as scipy.optimize.brentq finds them (cos z + 1 / cosh z, bracketed by (2k - 1) pi / 2 -+ 0.5, its
+# default xtol of 2e-12), so that every mode shape is the one earlier results were computed with;
+# tabulated, because importing scipy.optimize costs a run 0.3 to 1 s. (A root polished to the last
+# bit differs from these by up to 414 ulps, k = 3.) tests/test_modal_limits.py solves them again.
+CANTILEVER_ROOTS = (
+    1.8751040687119611, 4.69409113297415, 7.854757438237245, 10.995540734875467,
+    14.13716839104647, 17.278759532088237, 20.42035225104125, 23.561944901806317,
+    26.703537555518178, 29.845130209102777, 32.98672286269284, 36.12831551628262,
+    39.269908169872416, 42.411500823462205, 45.553093477052, 48.69468613064179,
+    51.83627878423159, 54.977871437821385, 58.119464091411174, 61.26105674500097,
+    64.40264939859077, 67.54424205218055, 70.68583470577035, 73.82742735936014,
+    76.96902001294994, 80.11061266653972, 83.25220532012952, 86.39379797371932,
+    89.53539062730911, 92.6769832808989, 95.81857593448869, 98.96016858807849,
+    102.10176124166829, 105.24335389525807, 108.38494654884786, 111.52653920243766,
+    114.66813185602746, 117.80972450961724, 120.95131716320704, 124.09290981679683,
+)
+
+
 def cantilever_roots(n):
-    """beta_k l of the clamped-free beam: roots of 1 + cos(z) cosh(z) = 0."""
-    # cos z cosh z + 1 = 0 rewritten as cos z + 1/cosh z = 0 stays well scaled for large z.
-    f = lambda z: np.cos(z) + 1.0 / np.cosh(z)
-    # the roots alternate about (2k - 1) pi / 2, within 0.31 of it
-    centres = (2 * np.arange(1, n + 1) - 1) * np.pi / 2
-    return np.array([brentq(f, c - 0.5, c + 0.5) for c in centres])
+    """beta_k l of the clamped-free beam, k = 1 .. n (at most 40): roots of 1 + cos(z) cosh(z) = 0."""
+    if n > len(CANTILEVER_ROOTS):
+        raise ValueError(f"{n} clamped-free modes asked; {len(CANTILEVER_ROOTS)} are tabulated")
+    return np.array(CANTILEVER_ROOTS[:n])
 
 
 def cantilever(x, length, n):
