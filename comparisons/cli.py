@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import signal
 import sys
@@ -9,7 +10,7 @@ from pathlib import Path
 
 from modal_model.options import OptionError
 
-from .runs import bench, results
+from .runs import results
 from .runs.folders import FolderError
 from .runs.run import MODELS, RunInterrupted, default_output, run_scene
 from .scenes.reader import FEM_RESOLUTIONS, SceneError, load_scene
@@ -67,6 +68,7 @@ def _export(args) -> int:
 
 
 def _bench(args) -> int:
+    from .runs import bench
     json_path = args.json or f"results/bench_{args.model}.json"
     if args.model == "fem":
         from fem_reference.benchmark import format_benchmark, run_benchmark
@@ -372,6 +374,7 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run the command ``argv`` (default: the process's own arguments, ``beamval``'s) and return its exit code."""
     args = parser().parse_args(argv)
     try:
         return args.func(args)
@@ -385,6 +388,11 @@ def main(argv=None) -> int:
         signum = getattr(e, "signum", signal.SIGINT)
         print(f"beamval: stopped by {signal.Signals(signum).name}", file=sys.stderr)
         return 128 + signum
+    finally:
+        if argv is None:
+            # the process ends with the command: the interpreter's collections at exit would walk every
+            # object numba made (0.2 s); frozen, they are left to the exit
+            gc.freeze()
 
 
 if __name__ == "__main__":

@@ -16,12 +16,24 @@ banded (band LU), integrator (generalised-alpha + Newton), problem (the compiled
 hooks the integrator calls), outputs (MODEL.md section 4 quantities), energy,
 dynamics (simulate), static (static_solve), xdmf, benchmark.
 """
-from .api import Beam, Clamp, EndLoad, FEResult, Hinge, Pin, SimulationError, System
-from .options import SPECS as OPTION_SPECS
-from .options import FEOptions, OptionError
-from .dynamics import simulate
-from .static import StaticResult, static_solve
-from .xdmf import write_xdmf
+import importlib
 
-__all__ = ["Beam", "Pin", "Hinge", "Clamp", "EndLoad", "System", "FEOptions", "OptionError", "OPTION_SPECS", "FEResult",
-           "SimulationError", "simulate", "static_solve", "StaticResult", "write_xdmf"]
+# each name's module and its name there, imported at the name's first use: the options and the
+# problem description (all a scene reader needs) then load without scikit-fem, meshio and numba
+_SOURCES = {**{name: ("api", name) for name in ("Beam", "Pin", "Hinge", "Clamp", "EndLoad", "System", "FEResult",
+                                                "SimulationError")},
+            "FEOptions": ("options", "FEOptions"), "OptionError": ("options", "OptionError"),
+            "OPTION_SPECS": ("options", "SPECS"), "simulate": ("dynamics", "simulate"),
+            "static_solve": ("static", "static_solve"), "StaticResult": ("static", "StaticResult"),
+            "write_xdmf": ("xdmf", "write_xdmf")}
+
+__all__ = list(_SOURCES)
+
+
+def __getattr__(name):
+    if name not in _SOURCES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    module, attribute = _SOURCES[name]
+    value = getattr(importlib.import_module(f".{module}", __name__), attribute)
+    globals()[name] = value
+    return value

@@ -7,9 +7,20 @@ grid, beams joined by revolute hinges.  A run is a pure function of its inputs:
     from modal_model import Beam, Pin, System, ModalOptions, simulate
     result = simulate(System(beams=(Beam(...),), joints=(Pin(0),)), 2.0, 1e-3, ModalOptions())
 """
-from .model import ModalResult, SimulationFailed, simulate
-from .options import ModalOptions, OptionError, documentation
-from .system import Beam, Clamp, EndLoad, Hinge, Pin, RotationHistory, System
+import importlib
 
-__all__ = ["Beam", "Clamp", "EndLoad", "Hinge", "Pin", "RotationHistory", "System", "ModalOptions",
-           "OptionError", "ModalResult", "SimulationFailed", "simulate", "documentation"]
+# each name's module, imported at the name's first use: the options and the system description
+# (all a scene reader needs) then load without the compiled model and numba
+_MODULES = {"Beam": "system", "Clamp": "system", "EndLoad": "system", "Hinge": "system", "Pin": "system",
+            "RotationHistory": "system", "System": "system", "ModalOptions": "options", "OptionError": "options",
+            "documentation": "options", "ModalResult": "model", "SimulationFailed": "model", "simulate": "model"}
+
+__all__ = list(_MODULES)
+
+
+def __getattr__(name):
+    if name not in _MODULES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_MODULES[name]}", __name__), name)
+    globals()[name] = value
+    return value

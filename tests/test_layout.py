@@ -1,7 +1,12 @@
 """The dependency direction: the two models import nothing of each other or of the harness, and
-the harness's modules import each other without a cycle (module-level imports, read from the source)."""
+the harness's modules import each other without a cycle (module-level imports, read from the source);
+and a run imports only what its model uses."""
 import ast
+import subprocess
+import sys
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -56,3 +61,32 @@ def test_the_harness_imports_without_a_cycle():
     for m in sorted(graph):
         visit(m)
     assert len(done) >= 20
+
+
+RUN_AND_LIST = r"""
+import sys
+from comparisons.cli import main
+code = main(["run", sys.argv[1], "--model", sys.argv[2], "--quiet", "--out", sys.argv[3]])
+print(" ".join(sorted(sys.modules)))
+sys.exit(code)
+"""
+# what neither model's run uses: the report's and the studies' libraries, and scipy.optimize (0.3 to 1 s of
+# import that numba's own start-up, which imports scipy.linalg, does not need)
+NOT_FOR_A_RUN = ("matplotlib", "pyvista", "dask", "distributed", "scipy.optimize", "scipy.ndimage", "scipy.integrate")
+
+
+@pytest.mark.parametrize("model, other", [("modal", ("fem_reference.dynamics", "fem_reference.xdmf", "skfem",
+                                                     "meshio", "scipy.sparse")),
+                                          ("fem", ("modal_model.model", "modal_model.records"))])
+def test_a_run_imports_what_its_model_uses_and_no_more(tmp_path, model, other):
+    """A process pays for every import: ``beamval run`` loads its own model, not the other one (the
+    scene reader checks both models' options, which load without either model)."""
+    text = (ROOT / "comparisons" / "scenes" / "bundled" / "paper_single_elastic.toml").read_text()
+    scene = tmp_path / "short.toml"
+    scene.write_text(text.replace("duration = 2.0", "duration = 0.005"))
+    proc = subprocess.run([sys.executable, "-c", RUN_AND_LIST, str(scene), model, str(tmp_path / "r.h5")],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    loaded = proc.stdout.split()
+    unwanted = [m for m in loaded if any(m == u or m.startswith(u + ".") for u in NOT_FOR_A_RUN + other)]
+    assert not unwanted, f"a {model} run imports {unwanted}"

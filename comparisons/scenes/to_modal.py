@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import modal_model as mm
-from modal_model.statics import solve_static
 
 from .reader import Scene
 
@@ -37,6 +36,7 @@ def control_of(scene: Scene) -> dict | None:
 
 def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm.ModalResult:
     if scene.analysis.static:
+        from modal_model.statics import solve_static
         return solve_static(modal_system(scene), modal_options(scene, **overrides),
                             load_steps=scene.analysis.load_steps, control=control_of(scene), probes=scene.probes,
                             progress=progress)
