@@ -7,5 +7,6 @@ py=${PYTHON:-.venv/bin/python}
 "$py" -m comparisons.cli bench --model modal --json results/bench_modal.json
 "$py" -m comparisons.cli bench --model fem --json results/bench_fem.json
 "$py" benchmarks/bench_start.py
+"$py" benchmarks/bench_startup.py
 "$py" benchmarks/study_figures.py
 "$py" benchmarks/regress_margins.py
