@@ -16,9 +16,10 @@ For each scene and model, a first ``beamval run`` fills (or loads) the numba cac
 - write: ``run_scene`` less its model call (the result file, and for FE the XDMF export), split into
   the result file (``write_result``) and the rest
 - process: the wall time of ``beamval run SCENE --model M --quiet --out TMP`` as a subprocess, and
-  what it spends besides the solve: its wall time less the run's own (as it prints it, which counts
-  the first call's overhead), plus that overhead (kernels). Both from one process, so that a slow
-  spell of the machine during a long solve does not show as start-up.
+  what it spends besides the solve (besides_solve): its wall time less the run's own (its result
+  file's ``stats/wall_time``, which counts the first call's overhead), both of one process so that
+  a slow spell of the machine during a long solve does not show as start-up, plus that overhead
+  (kernels)
 
 then the same whole-process figure for ``beamval compare SCENE`` (both models, two worker
 processes) and for one study point, ``beamval study SCENE --sweep modal.transverse_modes=3
@@ -33,12 +34,13 @@ import argparse
 import csv
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import h5py
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ("paper_single_epp", "paper_single_elastic", "paper_double_epp")
@@ -133,13 +135,14 @@ def best(rows: list[dict]) -> dict:
 
 def bench_run(scene: str, model: str, repeat: int, tmp: Path) -> dict:
     out = tmp / f"{scene.replace('/', '--')}.{model}.h5"
-    wall(beamval("run", scene, "--model", model, "--quiet", "--out", str(out)), tmp)   # fills or loads the cache
+    run = beamval("run", scene, "--model", model, "--quiet", "--out", str(out))
+    wall(run, tmp, ok=(0, 1))              # fills or loads the cache; a run that stops early exits 1
     figures = best([phases(scene, model, tmp) for _ in range(repeat)])
     processes = []
     for _ in range(repeat):
-        elapsed, stdout = wall(beamval("run", scene, "--model", model, "--quiet", "--out", str(out)), tmp)
-        reported = re.search(r"\(([0-9.]+) s wall", stdout)
-        processes.append((elapsed, float(reported.group(1)) if reported else float("nan")))
+        elapsed, _ = wall(run, tmp, ok=(0, 1))
+        with h5py.File(out, "r") as f:
+            processes.append((elapsed, float(f["stats"].attrs["wall_time"])))
     figures["process"] = min(p for p, _ in processes)
     figures["besides_solve"] = min(p - r for p, r in processes) + figures["kernels"]
     figures["result"] = str(out)
