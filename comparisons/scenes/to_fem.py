@@ -47,9 +47,10 @@ def run_fem(scene: Scene, progress=None, snapshot_times=(), **overrides) -> fe.F
 def run_fem_static(scene: Scene, **overrides) -> fe.FEResult:
     """The static solver's curve as a result: ``t`` the step fractions, the series at each."""
     options = fem_options(scene, **overrides)
+    static_solve = fe.static_solve          # its first use imports the FE model: no part of the solve's time
     wall0 = time.perf_counter()
-    res = fe.static_solve(fem_system(scene), options, load_steps=scene.analysis.load_steps,
-                          control=control_of(scene), probes=scene.probes)
+    res = static_solve(fem_system(scene), options, load_steps=scene.analysis.load_steps,
+                       control=control_of(scene), probes=scene.probes)
     wall = time.perf_counter() - wall0
     done = res.steps[-1] if len(res.steps) else 0.0
     return fe.FEResult(t=res.steps, series=res.series, status=res.status,
