@@ -8,6 +8,7 @@ For each scene and model, a first ``beamval run`` fills (or loads) the numba cac
 
 - import: of what ``beamval run`` imports (``comparisons.cli``, ``comparisons.runs.run`` and the
   model's ``simulate``, for the FE model ``write_xdmf`` too)
+- scene_load: reading and checking the scene file
 - kernels: the first call's overhead: a run of the scene for two output samples (a static scene
   whole) less the same run again in the same process (numba's start-up, the cached kernels'
   loading, anything else done once per process)
@@ -98,7 +99,7 @@ else:
     from fem_reference.assembly import Model
     Model(fem_system(scene), fem_options(scene))
 t_build = time.perf_counter() - t0
-print(json.dumps({"import": t_import, "scene": t_scene, "kernels": calls[0] - calls[1], "build": t_build,
+print(json.dumps({"import": t_import, "scene_load": t_scene, "kernels": calls[0] - calls[1], "build": t_build,
                   "solve": spent["model"] - t_build, "write": total - spent["model"], "result_file": spent["result"],
                   "write_rest": total - spent["model"] - spent["result"]}))
 """
@@ -176,7 +177,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", default=str(ROOT / "results" / "bench_startup.json"))
     args = ap.parse_args(argv)
     report = {"tree": str(ROOT), "repeat": args.repeat, "runs": [], "compare": None, "study": None}
-    cols = ("import", "scene", "kernels", "build", "solve", "write", "result_file", "process", "besides_solve")
+    cols = ("import", "scene_load", "kernels", "build", "solve", "write", "result_file", "process", "besides_solve")
     if os.environ.get("PYTHONDONTWRITEBYTECODE"):
         print("note: PYTHONDONTWRITEBYTECODE is set: every process compiles the package's sources anew")
     print(f"best of {args.repeat} fresh processes, s; besides_solve: process - the run's own wall time + kernels")
