@@ -48,6 +48,15 @@ def pytest_terminal_summary(terminalreporter):
                                     f"(cache {os.environ['NUMBA_CACHE_DIR']})")
 
 
+def users_folder(tmp_path) -> Path:
+    """The user's folder: a notes file and a sub-folder with a file."""
+    out = tmp_path / "mine"
+    (out / "sub").mkdir(parents=True)
+    (out / "notes.txt").write_text("my notes")
+    (out / "sub" / "data.csv").write_text("1,2,3")
+    return out
+
+
 PAPER = dict(length=1.0, width=0.004, height=0.004, youngs_modulus=2.1e11, density=7800.0)
 
 

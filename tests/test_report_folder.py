@@ -14,6 +14,8 @@ from comparisons.report import pipeline
 from comparisons.runs import folders, run
 from comparisons.scenes.reader import BUNDLED
 
+from conftest import users_folder
+
 STATIC = str(BUNDLED / "cantilever_end_moment_epp.toml")
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -26,15 +28,6 @@ def old_report(tmp_path) -> Path:
     (out / "stale.html").write_text("<p>a page of a scene no longer reported</p>")
     (out / "data" / "stale.modal.h5").write_bytes(b"old")
     folders.mark(out, pipeline.REPORT)
-    return out
-
-
-def users_folder(tmp_path) -> Path:
-    """The user's folder: a notes file and a sub-folder with a file."""
-    out = tmp_path / "mine"
-    (out / "sub").mkdir(parents=True)
-    (out / "notes.txt").write_text("my notes")
-    (out / "sub" / "data.csv").write_text("1,2,3")
     return out
 
 

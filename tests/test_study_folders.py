@@ -16,6 +16,8 @@ from comparisons.scenes.reader import BUNDLED, parse_scene
 from comparisons.studies import study as study_module
 from comparisons.studies.store import Store
 
+from conftest import users_folder
+
 SWEEP = ["--sweep", "modal.transverse_modes=1,3"]
 
 
@@ -41,15 +43,6 @@ def copied_runs(short, monkeypatch):
             shutil.copyfile(made[t.model], t.out)
         return [Outcome(t, "ok", 0.02, 0.0) for t in tasks], []
     monkeypatch.setattr(study_module, "run_tasks", copy)
-
-
-def users_folder(tmp_path) -> Path:
-    """The user's folder: a notes file and a sub-folder with a file."""
-    out = tmp_path / "mine"
-    (out / "sub").mkdir(parents=True)
-    (out / "notes.txt").write_text("my notes")
-    (out / "sub" / "data.csv").write_text("1,2,3")
-    return out
 
 
 def files_in(folder: Path) -> dict:

@@ -252,8 +252,8 @@ def _cpuinfo_lines() -> list[str]:
 
 def write(b: Baseline, folder) -> Path:
     """Write baseline ``b`` into ``folder``, whole or not at all; ResultWriteError if it cannot be."""
-    from .files import hdf5_image, memory_hdf5, why_not_written, write_atomic
-    from .results import ResultWriteError
+    from .files import hdf5_image, memory_hdf5
+    from .results import write_whole
 
     path = path_of(folder, b.scene_name, b.model)
     with memory_hdf5(path.name) as f:
@@ -267,12 +267,7 @@ def write(b: Baseline, folder) -> Path:
         f.create_dataset("t", data=b.t, fletcher32=True)
         f.create_dataset("samples", data=b.samples, fletcher32=True)
         image = hdf5_image(f)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        return write_atomic(path, image)
-    except OSError as e:
-        raise ResultWriteError(path, f"cannot be written, so the baseline is not blessed {why_not_written(e, folder)}, "
-                                     "or give another folder (--baselines)") from None
+    return write_whole(path, image, "the baseline is not blessed", "give another folder (--baselines)")
 
 
 def read(path) -> Baseline:

@@ -191,13 +191,35 @@ def write_result(path, *, model: str, scene, t, series: dict, options: dict, sta
             snapshot_layout.write(root.create_group("snapshots"), snapshots)
         f.attrs[DIGEST_ATTR] = _attrs_digest(f)
         image = hdf5_image(f)
+    return write_whole(path, image, f"the {len(t)} samples computed are lost", "choose another output path")
+
+
+def write_whole(path, data: bytes, lost: str, fix: str) -> Path:
+    """Write ``data`` at ``path``, whole or not at all (files.write_atomic), making its folder.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    data : bytes
+        Its whole content.
+    lost : str
+        What is lost if it cannot be written, for the message ("the 2001 samples computed are lost").
+    fix : str
+        The other way out besides the disk's own fix ("choose another output path").
+
+    Raises
+    ------
+    ResultWriteError
+        Naming the path, what is lost, the reason and the fixes.
+    """
+    path = Path(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, image)
+        return write_atomic(path, data)
     except OSError as e:
-        raise ResultWriteError(path, f"cannot be written, so the {len(t)} samples computed are lost "
-                                     f"{why_not_written(e, path.parent)}, or choose another output path") from None
-    return path
+        raise ResultWriteError(path, f"cannot be written, so {lost} {why_not_written(e, path.parent)}, "
+                                     f"or {fix}") from None
 
 
 # ---------------------------------------------------------------- reading

@@ -10,9 +10,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..runs.files import why_not_written, write_atomic
 from ..runs.parallel import Outcome, Task
-from ..runs.results import ResultWriteError
+from ..runs.results import write_whole
 
 
 def run_to_bytes(task: Task) -> tuple[Outcome, bytes]:
@@ -31,12 +30,7 @@ def run_to_bytes(task: Task) -> tuple[Outcome, bytes]:
 
 
 def _write(path: Path, data: bytes):
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, data)
-    except OSError as e:
-        raise ResultWriteError(path, f"cannot be written, so the run computed on the cluster is lost "
-                                     f"{why_not_written(e, path.parent)}, or choose another folder") from None
+    write_whole(path, data, "the run computed on the cluster is lost", "choose another folder")
 
 
 def run_on_dask(tasks: list[Task], address, progress: bool = True) -> list[Outcome]:
