@@ -41,9 +41,9 @@ import numpy as np
 from ..quantities import beam_columns
 from ..scenes.reader import Scene, bundled_scenes, hard_scenes, load_scene
 from .results import ResultError, code_sha256, scene_sha256
+from .run import MODELS, RUNNERS
 
 DEFAULT = Path(__file__).resolve().parent.parent / "baselines"
-MODELS = ("modal", "fem")
 DURATION = 0.1              # s of each scene: enough to reach yielding, short enough for every test run
 SAFETY = 10.0
 FLOOR = 1e-8                # of a quantity's peak: ten times the largest movement measured at fixed steps, on two CPUs
@@ -151,7 +151,6 @@ def fixed_steps(step: float) -> dict:
 def compute(scene: Scene, model: str, duration: float = DURATION, nudge: bool = False,
             step: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(t, samples by column) of a short run, in this process, at fixed steps of ``step`` s if > 0."""
-    from .run import RUNNERS
     s = short(nudged(scene) if nudge else scene, duration)
     res = RUNNERS[model](s, **fixed_steps(step))
     if res.status != "ok":
@@ -166,7 +165,6 @@ def step_for(scene: Scene, model: str, duration: float = DURATION) -> float:
     and for the implicit Radau integrator, whose Newton iterations the error tolerance steers."""
     if model != "modal" or scene.analysis.static:
         return 0.0
-    from .run import RUNNERS
     s = short(scene, duration)
     res = RUNNERS[model](s)
     if res.metadata.get("options", {}).get("integrator") == "radau" or not res.stats.get("steps"):
