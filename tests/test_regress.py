@@ -109,6 +109,7 @@ def test_the_shipped_baselines_say_how_their_tolerances_were_found():
 def test_bless_reports_what_changed(tmp_path, monkeypatch, capsys):
     """Blessing twice changes nothing; after an edit of the scene it says what moved (the perturbed
     runs are this build's own here: the tolerance derivation is not what this tests)."""
+    monkeypatch.setattr(baselines, "perturbations", lambda: [baselines.Perturbation("initial-state-round-off", nudge=True)])
     monkeypatch.setattr(baselines, "compute_perturbed",
                         lambda jobs, p, folder: [baselines.compute(load_scene(s), m, d, step=h)[1]
                                                           for s, m, d, h in jobs])
