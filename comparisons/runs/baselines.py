@@ -394,12 +394,7 @@ def regress(scene_name: str, model: str, folder=DEFAULT, scene: Scene | None = N
     base = read(path)
     scene = scene or load_scene(scene_name)
     t, x = compute(scene, model, base.duration, step=base.step)
-    cols = columns(scene)
-    margin = np.inf
-    if len(t) == len(base.t):
-        for c in base.columns:
-            if c in cols:
-                d = float(np.max(np.abs(x[:, cols.index(c)] - base.samples[:, base.columns.index(c)])))
-                margin = min(margin, base.tolerance[c] / d if d > 0 else np.inf)
-    return Check(base.scene_name, model, shifts(base, t, x, cols, all_columns=False),
+    moved = shifts(base, t, x, columns(scene))
+    margin = min((s.tolerance / s.size for s in moved), default=np.inf)
+    return Check(base.scene_name, model, [s for s in moved if s.size > s.tolerance],
                  scene_sha256(scene.text) != scene_sha256(base.scene_text), float(margin))
