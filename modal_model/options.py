@@ -81,7 +81,9 @@ SPECS: dict[str, OptionSpec] = {
         ("uniform", "mode-frequency")),
     "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
                            minimum=0.0, maximum=1e3),
-    "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics",
+    "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics; at least "
+                                    "2 n + 12 are used for n modes of a family (fewer do not integrate the products "
+                                    "of the highest modes: 48 points leave 40 modes' mass matrix 40 % off)",
                                     kind=int, minimum=8, maximum=1000),
     "on_invalid": OptionSpec(
         "flag", "what a run does when it leaves the model's validity (modal_model/validity.py: deformation, "
@@ -126,6 +128,16 @@ class ModalOptions:
     @property
     def n_axial(self) -> int:
         return 0 if self.axial == "rigid" else self.axial_modes
+
+    @property
+    def gauss_points(self) -> int:
+        """The Gauss points per beam a model uses: ``quadrature_points``, or the fewest that integrate
+        the products of n modes of a family (and the polynomial weights of the invariants) to round-off.
+
+        That count, measured for every family and n = 1 .. 40, is 2 n + 6 to 2 n + 9
+        (tests/test_mode_shapes.py); 2 n + 12 keeps a margin.
+        """
+        return max(self.quadrature_points, 2 * max(self.n_axial, self.transverse_modes) + 12)
 
     def as_dict(self) -> dict:
         return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
