@@ -82,7 +82,7 @@ SPECS: dict[str, OptionSpec] = {
     "max_step": OptionSpec(0.0, "largest step in s (0: no limit; dense output serves the output times)", kind=float,
                            minimum=0.0, maximum=1e3),
     "quadrature_points": OptionSpec(48, "Gauss points per beam for the invariants and full kinematics; at least "
-                                    "2 n + 12 are used for n modes of a family (fewer do not integrate the products "
+                                    "3 n + 12 are used for n modes of a family (fewer do not integrate the products "
                                     "of the highest modes: 48 points leave 40 modes' mass matrix 40 % off)",
                                     kind=int, minimum=8, maximum=1000),
     "on_invalid": OptionSpec(
@@ -134,10 +134,11 @@ class ModalOptions:
         """The Gauss points per beam a model uses: ``quadrature_points``, or the fewest that integrate
         the products of n modes of a family (and the polynomial weights of the invariants) to round-off.
 
-        That count, measured for every family and n = 1 .. 40, is 2 n + 6 to 2 n + 9
-        (tests/test_mode_shapes.py); 2 n + 12 keeps a margin.
+        That count, measured for both transverse families with as many axial modes, rises from 10 points
+        at n = 1 to 116 at n = 40, the foreshortening's share of the mass matrix (N) needing the most
+        (tests/test_mode_shapes.py); 3 n + 12 keeps a margin.
         """
-        return max(self.quadrature_points, 2 * max(self.n_axial, self.transverse_modes) + 12)
+        return max(self.quadrature_points, 3 * max(self.n_axial, self.transverse_modes) + 12)
 
     def as_dict(self) -> dict:
         return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)

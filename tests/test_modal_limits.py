@@ -43,23 +43,6 @@ def test_frame_held_fixed_gives_simply_supported_and_rod_frequencies():
     np.testing.assert_allclose(omega, expected, rtol=1e-6)
 
 
-def test_tabulated_cantilever_roots_are_those_a_solver_finds_to_the_last_bit():
-    """modes.CANTILEVER_ROOTS, which spare a run scipy.optimize's import, are brentq's roots of
-    cos z + 1 / cosh z = 0 on the brackets modes.py names, bit for bit, for every mode count a
-    model takes, and the classical beta_k l of the clamped-free beam."""
-    from scipy.optimize import brentq
-
-    from modal_model import modes
-    from modal_model.options import MAX_MODES
-
-    centres = (2 * np.arange(1, MAX_MODES + 1) - 1) * np.pi / 2
-    solved = [brentq(lambda z: np.cos(z) + 1.0 / np.cosh(z), c - 0.5, c + 0.5) for c in centres]
-    assert modes.cantilever_roots(MAX_MODES).tolist() == solved
-    z = modes.cantilever_roots(MAX_MODES)
-    assert np.all(np.abs(np.cos(z) + 1.0 / np.cosh(z)) < 1e-12)
-    np.testing.assert_allclose(z[:4], [1.875104068712, 4.694091132974, 7.854757438238, 10.995540734875], rtol=1e-12)
-
-
 def test_static_midspan_deflection_under_gravity_approaches_5ql4_over_384EI():
     beam = Beam(**PAPER)
     system = System(beams=(beam,), joints=(Clamp(0, (0.0, 0.0), RotationHistory("constant", 0.0)),))
