@@ -96,7 +96,7 @@ def test_fem_displacement_control_finds_the_moment():
 
 
 # Modal: the clamped-free modes' curvature vanishes at the free end while the end moment's does
-# not, so the Galerkin tip deflection converges slowly: errors 3.7e-2, 1.35e-2, 4.7e-3, 1.45e-3 at
+# not, so the Galerkin tip deflection converges slowly: errors 3.7e-2, 1.35e-2, 4.4e-3, 1.3e-3 at
 # 3, 6, 12, 24 modes (about n^-1.5). At 24 modes the bound 3.7e-2 (3/24)^1.5 = 1.6e-3; tested at 3e-3,
 # and the error must fall by at least half each doubling.
 @pytest.mark.parametrize("ratio", [0.8, 1.2])
@@ -146,3 +146,13 @@ def test_the_shipped_static_scene_runs_in_both_models_and_compares(tmp_path, cap
     assert main(["export", str(paths["fem"]), "--csv", str(csv)]) == 0
     header = csv.read_text().splitlines()[0].split(",")
     assert header[:4] == ["step_fraction", "theta_1", "omega_1", "w_mid_1"] and "load_factor" in header
+
+
+def test_modal_at_the_largest_mode_count_converges_to_the_arc():
+    """40 clamped-free modes, the table's largest count: the Newton solve converges at every load step
+    and the tip comes within the n^-1.5 bound 3.7e-2 (3/40)^1.5 = 7.6e-4 of the arc (tested at 1e-3);
+    with shapes that lost their growing part above 12 modes it failed at a load factor of 0.003."""
+    moment = 1.2 * M_Y
+    res = solve_static(modal_system(moment), modal_options(40), load_steps=10)
+    assert res.status == "ok" and res.validity == "valid"
+    assert abs(res.series["y_tip_1"][-1] / arc_tip(curvature(moment))[1] - 1) < 1e-3
