@@ -231,10 +231,19 @@ class RadauStepper:
         steps = 0
         while s.t < t_stop:
             if steps >= max_steps:
+                stats[2] = self.n_rhs
                 return TOO_MANY_STEPS, s.t, s.step_size or 0.0, i_sample
             t_old = s.t
-            message = s.step()
+            try:
+                message = s.step()
+            except (ValueError, np.linalg.LinAlgError) as e:
+                # scipy's LU of a Jacobian that is not finite ("array must not contain infs or NaNs")
+                if isinstance(e, ValueError) and "infs or NaNs" not in str(e):
+                    raise
+                stats[2] = self.n_rhs
+                return NOT_FINITE, t_old, 0.0, i_sample
             steps += 1
+            stats[2] = self.n_rhs
             if s.status == "failed":
                 y[:] = s.y
                 return STEP_TOO_SMALL if "small" in str(message) else NOT_FINITE, s.t, 0.0, i_sample

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import integrators, joints, stiffening, validity
+from . import integrators, joints, pacing, stiffening, validity
 from .equations import rhs
 from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
 from .options import ModalOptions
@@ -283,12 +283,20 @@ def _without_round_off_twins(instants, duration):
 def simulate(system: System, duration: float, output_interval: float, options: ModalOptions | None = None,
              probes=(0.5,), progress=None, chunks: int = 100, raise_on_failure: bool = False,
              snapshot_times=()) -> ModalResult:
-    """Run the modal model; a pure function of its inputs. ``progress(t, t_end)`` is called between chunks.
+    """Run the modal model; a pure function of its inputs.
 
-    A ``progress`` that raises StopIteration (scipy.optimize's convention for a callback that
-    ends a minimisation) stops the run there: the result holds the samples up to that t, with
-    status "stopped at t = ... s by the caller" and t_fail = t (raise_on_failure does not raise
-    for it). Raised at the end of the run, it changes nothing.
+    ``progress(t, t_end)`` is called at ``chunks`` pauses of the run, evenly spaced in simulated
+    time, and between them at least every quarter second or so of wall time: the compiled calls
+    are sized by their measured cost per step (``pacing``), so that one comes back to Python
+    within about a quarter second however costly its steps. A ``progress`` that raises
+    StopIteration (scipy.optimize's convention for a callback that ends a minimisation) stops
+    the run there: the result holds the samples up to that t, with status "stopped at t = ... s
+    by the caller" and t_fail = t (raise_on_failure does not raise for it). Raised at the end of
+    the run, it changes nothing. Neither the pauses nor the reports change the steps taken.
+
+    A run that fails (its step size collapses, its step count exceeds ``MAX_STEPS``, its
+    right-hand side is not finite) has a validity that says so, "invalid from t = ... s: <the
+    reason>", unless a stated limit was exceeded before, which its validity names instead.
 
     ``snapshot_times``: instants at which the deformed centre lines and the plastic strain
     along every beam are kept (``result.snapshots``) for pictures.
@@ -325,29 +333,60 @@ def simulate(system: System, duration: float, output_interval: float, options: M
     invalid = False
     snaps = {"t": [], "position": [], "eps_p": [], "x_ref": None}
     stopped = False
+    # without a progress callback nothing can stop the run between pauses: one call per look
+    pacer = pacing.Pacer(validity.STEPS_PER_CHECK) if progress is not None else None
+    reports = pacing.Reports()
+
+    def taken():
+        return int(stats[0] + stats[1])
+
+    def call(t_pause, t_end, n):
+        """At most n steps towards t_pause: (status, t reached, samples taken)."""
+        if opts.integrator == "radau":
+            status, t, _, i = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, n)
+            return status, t, i
+        status, i = integrators.advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sample,
+                                        rows, opts.rtol, atol, h_max, n, stats)
+        return status, float(state.t[0]), i
+
     for t_pause in pauses:
         if t_pause <= t:
             continue
         t_end = min(tl for tl in landings if tl >= t_pause - 1e-9 * duration)
         t_pause = min(t_pause, t_end)
-        while True:                           # towards t_pause, with a look at the samples every so many steps
-            budget = MAX_STEPS - int(stats[0] + stats[1])
-            chunk = min(validity.STEPS_PER_CHECK, budget)
-            if opts.integrator == "radau":
-                status, t, _, i_sample = stepper.advance(t_pause, y, t_samples, i_sample, rows, stats, chunk)
-            else:
-                status, i_sample = integrators.advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples,
-                                                       i_sample, rows, opts.rtol, atol, h_max, chunk, stats)
-                t = float(state.t[0])
-            monitor.rows(t_samples[:i_sample], rows)
-            invalid = monitor.first is not None and opts.on_invalid == "stop"
-            if invalid or not (status == integrators.TOO_MANY_STEPS and chunk < budget):
-                break
+        # towards t_pause, with a look at the samples every STEPS_PER_CHECK steps (at the same steps
+        # in every run, so that a run that stops when invalid stops at the same sample) and, with a
+        # progress callback, in calls of about pacing.TARGET s of work, a report between them when due
+        look_at = taken() + min(validity.STEPS_PER_CHECK, MAX_STEPS - taken())
+        while True:
+            n = look_at - taken() if pacer is None else pacer.steps(look_at - taken())
+            before = taken()
+            (status, t, i_sample), seconds = pacing.timed(call, t_pause, t_end, n)
+            if pacer is not None:
+                pacer.took(taken() - before, seconds)
+            if status != integrators.TOO_MANY_STEPS or taken() >= look_at:
+                monitor.rows(t_samples[:i_sample], rows)
+                invalid = monitor.first is not None and opts.on_invalid == "stop"
+                if invalid or not (status == integrators.TOO_MANY_STEPS and taken() < MAX_STEPS):
+                    break
+                look_at = taken() + min(validity.STEPS_PER_CHECK, MAX_STEPS - taken())
+            if progress is not None and reports.due():
+                try:
+                    progress(t, duration)
+                except StopIteration:
+                    stopped = t < duration
+                reports.made()
+                if stopped:
+                    status = integrators.OK         # the call only paused: the run is fine up to t
+                    break
+        if stopped:
+            break
         if progress is not None:
             try:
                 progress(t, duration)
             except StopIteration:
                 stopped = t < duration
+            reports.made()
         if invalid or status != integrators.OK:
             break
         due = [ts for ts in wanted if ts <= t * (1 + 1e-12)]
@@ -360,6 +399,11 @@ def simulate(system: System, duration: float, output_interval: float, options: M
             snaps["x_ref"] = stations
         if stopped:
             break
+    monitor.rows(t_samples[:i_sample], rows)    # the samples of a call a stop came after
+    validity_text = monitor.text
+    if status != integrators.OK and not invalid and monitor.first is None:
+        # a run that failed before any stated limit was exceeded: no valid answer beyond t
+        validity_text = f"invalid from t = {t:.6g} s: {integrators.STATUS_TEXT[status]}"
     wall = time.perf_counter() - wall0
     kept = rows[:i_sample]
     series = {name: kept[:, k].copy() for k, name in enumerate(names)}
@@ -371,8 +415,8 @@ def simulate(system: System, duration: float, output_interval: float, options: M
                "rhs_evaluations": int(stats[2]), "wall_per_simulated_second": wall / max(t, 1e-300)},
         status=(f"stopped: {monitor.text}" if invalid else integrators.STATUS_TEXT[status] if status != integrators.OK
                 else f"stopped at t = {t:.6g} s by the caller" if stopped else "ok"),
-        t_fail=float(t) if status != integrators.OK or stopped or invalid else None, validity=monitor.text,
-        metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes), "validity": monitor.text,
+        t_fail=float(t) if status != integrators.OK or stopped or invalid else None, validity=validity_text,
+        metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes), "validity": validity_text,
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
                   "E_grav datum": "global origin", "E_numerical": "not tracked (0): explicit Runge-Kutta has no designed dissipation; "
                                                    "RK4 damps unresolved axial vibration, ~1e-12 J in the paper's runs"})
