@@ -14,6 +14,9 @@ from .problem import beam_residual
 from .integrator import (AlphaParameters, NewtonSettings, State, StepLoads, counters as new_counters,
                          integrate_steps, newton_work)
 from .outputs import beam_columns, column_names, make_probe_data, normalise_probes, record_outputs
+from .pacing import Pacer, Reports, timed
+
+BLOCK = 2000       # steps of a block: each step's time is counted from its block's start
 
 
 class BeamProblem:
@@ -76,11 +79,18 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     each beam (fractions of its length) for w, M and probe-fibre plastic strains; 0.5 is
     always recorded under the MODEL.md names, others as w_at_x_i, M_at_x_i, ...
 
-    progress(t, t_end) is called after every compiled chunk (at most 2000 steps, or one output
-    interval if longer). One that raises StopIteration (scipy.optimize's convention for a
-    callback that ends a minimisation) stops the run there: the result holds everything up to
-    that t, as for a failure, with status "stopped at t = ... s by the caller" and t_fail = t
-    (raise_on_failure does not raise for it). Raised at the end of the run, it changes nothing."""
+    progress(t, t_end) is called after every block of steps (``BLOCK`` steps, or one output
+    interval if longer) and, within a block, after any compiled call that ends a quarter second
+    or more after the last report: the calls are sized by their measured cost per step
+    (``pacing``), so that one comes back to Python within about a quarter second however costly
+    its steps (a step's time is counted from its block's start, so the calls change nothing in
+    the answer). One that raises StopIteration (scipy.optimize's convention for a callback that
+    ends a minimisation) stops the run there: the result holds everything up to that t, as for a
+    failure, with status "stopped at t = ... s by the caller" and t_fail = t (raise_on_failure
+    does not raise for it). Raised at the end of the run, it changes nothing.
+
+    A run that fails has a validity that says so, "invalid from t = ... s: <the reason>", unless
+    one of the stated limits (validity.py) was exceeded before, which its validity names instead."""
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)
@@ -126,12 +136,35 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                     presc[s_, :, k] = th, dth, ddth
         return factors, presc
 
+    pacer = Pacer(BLOCK) if progress is not None else None
+    reports = Reports()
+
     def run(t_start, h, count, record_every, step_offset):
-        t_ends = t_start + h * np.arange(1, count + 1)
-        factors, presc = step_inputs(t_ends)
-        loads = StepLoads(f_ext_base, patterns, factors, presc_dofs, presc)
-        return integrate_steps(problem.pdata, model.free, scheme, newton, current, trial, loads, t_start, h, count,
-                               record_every, step_offset, work, counters)
+        """Steps 0, ..., count - 1 of size h of a block that starts at t_start, in compiled calls
+        sized by the pacer (one without a progress callback), with a report between them when due.
+        Returns the steps completed (< count when Newton failed); raises _Stopped when a report
+        stops the run."""
+        done = 0
+        while done < count:
+            n = count - done if pacer is None else pacer.steps(count - done)
+            t_ends = t_start + h * np.arange(done + 1, done + n + 1)
+            factors, presc = step_inputs(t_ends)
+            loads = StepLoads(f_ext_base, patterns, factors, presc_dofs, presc)
+            completed, seconds = timed(integrate_steps, problem.pdata, model.free, scheme, newton, current, trial,
+                                       loads, t_start, h, done, n, record_every, step_offset, work, counters)
+            if pacer is not None:
+                pacer.took(completed + (completed < n), seconds)     # a failed step costs its attempts too
+            done += completed
+            if completed < n:
+                break
+            if done < count and progress is not None and reports.due():
+                try:
+                    progress(t_start + done * h, n_steps * dt)
+                except StopIteration:
+                    raise _Stopped(done, t_start + done * h) from None
+                finally:
+                    reports.made()
+        return done
 
     def record(t):
         record_outputs(problem.pdata, q, v, qdd, t, counters.external_work[0])
@@ -142,15 +175,27 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     failed = False
     n_done = 0                       # steps of size dt completed
     t_now = 0.0
-    chunk_max = max(stride, (2000 // stride) * stride)
+    block = max(stride, (BLOCK // stride) * stride)
+    stopped = False
     while n_done < n_steps:
-        chunk = min(chunk_max, n_steps - n_done)
-        done = run(n_done * dt, dt, chunk, stride, n_done)
+        chunk = min(block, n_steps - n_done)
+        try:
+            done = run(n_done * dt, dt, chunk, stride, n_done)
+        except _Stopped as e:
+            n_done += e.steps
+            t_now = n_done * dt
+            stopped = True
+            break
         n_done += done
         t_now = n_done * dt
         if done < chunk:
             stats["rejected_steps"] += 1
-            ok = _retry_with_cuts(run, n_done, dt, options.max_step_cuts, stats)
+            try:
+                ok = _retry_with_cuts(run, n_done, dt, options.max_step_cuts, stats)
+            except _Stopped as e:
+                t_now = e.time
+                stopped = True
+                break
             if ok is not True:
                 t_now = ok
                 status = (f"failed at t = {t_now:.6g} s: Newton did not converge after "
@@ -162,19 +207,22 @@ def simulate(system: System, duration: float, output_interval: float, options: F
             t_now = n_done * dt
             if n_done % stride == 0:
                 record(t_now)
-        # every chunk, not every so many wall seconds: a chunk is where a stop can be honoured,
-        # and one takes a fraction of a second at the paper's resolutions
+        # after every block as well as when due within one
         if progress is not None and n_done < n_steps:
             try:
                 progress(t_now, n_steps * dt)
             except StopIteration:
-                status, t_fail = f"stopped at t = {t_now:.6g} s by the caller", t_now
+                stopped = True
                 break
+            finally:
+                reports.made()
+    if stopped:
+        status, t_fail = f"stopped at t = {t_now:.6g} s by the caller", t_now
     if failed:
         # the failed attempt left its trial state in the section buffers: re-evaluate the
         # last converged state (from the committed history) before recording it
         model.evaluate(q, want_tangent=False)
-    if failed or n_done % stride != 0:
+    if failed or t_now != n_done * dt or n_done % stride != 0:
         record(t_now)        # the last converged state ends the series
     if progress is not None and status == "ok":
         try:
@@ -217,12 +265,23 @@ def simulate(system: System, duration: float, output_interval: float, options: F
         }
     extra = {"W_ext": W_ext.copy(), "V_grav_absolute": V.copy()}
     validity = first_violation(rows[:, 0], series, not system.loads and not _turned(system, duration))
+    if failed and validity == "valid":
+        # a run that failed before any stated limit was exceeded: no valid answer beyond t_fail
+        validity = f"invalid from t = {t_fail:.6g} s: {status.partition(': ')[2]}"
     metadata["validity"] = validity
     result = FEResult(t=rows[:, 0].copy(), series=series, stats=stats, status=status, t_fail=t_fail,
                       metadata=metadata, snapshots=snapshots, extra=extra, validity=validity)
     if failed and raise_on_failure:
         raise SimulationError(status, result)
     return result
+
+
+class _Stopped(Exception):
+    """A progress report stopped the run within a block, ``steps`` steps of it done, at ``time``."""
+
+    def __init__(self, steps: int, time: float):
+        super().__init__(steps, time)
+        self.steps, self.time = steps, time
 
 
 def _turned(system: System, duration: float) -> bool:

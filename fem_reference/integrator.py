@@ -156,15 +156,18 @@ def newton_step(data, free, scheme, newton, h, start, end, f_ext, presc_dofs, pr
 
 
 @njit(cache=True)
-def integrate_steps(data, free, scheme, newton, current, trial, loads, t0, h, n_steps, record_every, step_offset,
-                    work, counters):
-    """n_steps steps of size h from the State ``current``, advanced in place (``trial`` is scratch).
+def integrate_steps(data, free, scheme, newton, current, trial, loads, t0, h, first, n_steps, record_every,
+                    step_offset, work, counters):
+    """Steps first, ..., first + n_steps - 1 of size h of a block that starts at t0, from the State
+    ``current``, advanced in place (``trial`` is scratch): step s ends at t0 + (s + 1) h, with the
+    loads of loads.factors[s - first] and loads.prescribed[s - first], so that the calls a block is
+    cut into change nothing.
 
     After each converged step `accept(data, q, v)` commits the problem's history, and every
-    record_every steps (counted from step_offset; 0: never) `record(data, q, v, qdd, t,
-    external_work)` stores outputs. The external work of each step, the trapezoidal rule on the
-    generalised forces (nodal loads on free DOFs; on prescribed DOFs the residual force, i.e.
-    load plus reaction), accumulates in counters.external_work.
+    record_every steps (counted from step_offset, the block's first step; 0: never) `record(data,
+    q, v, qdd, t, external_work)` stores outputs. The external work of each step, the trapezoidal
+    rule on the generalised forces (nodal loads on free DOFs; on prescribed DOFs the residual
+    force, i.e. load plus reaction), accumulates in counters.external_work.
     Returns the number of steps completed (< n_steps when Newton failed).
     """
     n = current.q.size
@@ -172,19 +175,20 @@ def integrate_steps(data, free, scheme, newton, current, trial, loads, t0, h, n_
     f_ext, power_new, power_prev, f_res = work.f_ext, work.power_new, work.power_prev, work.f_res
     presc_dofs = loads.prescribed_dofs
     nl = loads.patterns.shape[0]
-    for s in range(n_steps):
+    for s in range(first, first + n_steps):
+        j = s - first
         for i in range(n):
             f_ext[i] = loads.base[i]
         for l in range(nl):
-            fac = loads.factors[s, l]
+            fac = loads.factors[j, l]
             for i in range(n):
                 f_ext[i] += fac * loads.patterns[l, i]
         code, its, rn = newton_step(data, free, scheme, newton, h, current, trial, f_ext, presc_dofs,
-                                    loads.prescribed[s, 0], loads.prescribed[s, 1], loads.prescribed[s, 2], work)
+                                    loads.prescribed[j, 0], loads.prescribed[j, 1], loads.prescribed[j, 2], work)
         counters.newton_iterations[0] += its
         counters.last_residual[0] = rn
         if code != 1:
-            return s
+            return j
         if its > counters.max_newton_in_step[0]:
             counters.max_newton_in_step[0] = its
         accept(data, trial.q, trial.v)

@@ -135,13 +135,20 @@ def test_a_stopping_callback_stops_the_fe_reference():
     res = fem_reference.simulate(*args, progress=stop_after(0.06, calls), raise_on_failure=True,
                                  probes=scene.probes)
     assert res.status == f"stopped at t = {res.t_fail:.6g} s by the caller"
-    # chunks of 2000 steps of 25 us: reports at 0.05, 0.1, ...; the one past 0.06 s stops the run
-    assert calls == pytest.approx([0.05, 0.1]) and res.t_fail == pytest.approx(0.1)
-    assert res.t[-1] == pytest.approx(0.1) and len(res.t) == 101        # the last sample once
+    # a report after every block of 2000 steps of 25 us (0.05 s) and, within a block, after any
+    # compiled call that ends a quarter second after the last report: the first past 0.06 s stops it
+    assert pytest.approx(0.05) in calls and max(calls[:-1]) <= 0.06 < calls[-1] <= 0.1 + 1e-12
+    assert res.t_fail == pytest.approx(calls[-1], abs=1e-12)
+    steps = round(res.t_fail / 2.5e-5)
+    assert res.t_fail == pytest.approx(steps * 2.5e-5, abs=1e-15)        # on a whole step
+    sampled = steps // 40 + 1                                          # the samples at 0, 1, ... ms
+    on_a_sample = steps % 40 == 0
+    assert len(res.t) == sampled + (not on_a_sample) and res.t[-1] == pytest.approx(res.t_fail)
     full = fem_reference.simulate(*args, progress=at_end_only, probes=scene.probes)
     assert full.ok and full.t_fail is None and len(full.t) == 201
+    np.testing.assert_array_equal(res.t[:sampled], full.t[:sampled])
     for column, values in full.series.items():
-        np.testing.assert_array_equal(res.series[column], values[:101], err_msg=column)
+        np.testing.assert_array_equal(res.series[column][:sampled], values[:sampled], err_msg=column)
 
 
 def refused(tmp_path, out) -> str:
