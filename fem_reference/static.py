@@ -16,6 +16,7 @@ from .api import FEOptions, System
 from .assembly import Model
 from .banded import band_solve
 from .outputs import beam_columns, column_names, make_probe_data, normalise_probes, record_outputs, update_probes
+from .pacing import Reports
 
 
 @dataclass
@@ -36,6 +37,8 @@ class StaticResult:
     model: object = None
     steps: np.ndarray = None         # with probes: the step fractions 0, 1/load_steps, ..., reached
     series: dict = None              # with probes: MODEL.md section 4 columns at those steps, and load_factor
+    validity: str = "valid"          # or "invalid from t = <step fraction> ...: <why>" where Newton failed
+    stopped: bool = False            # stopped by the caller's progress callback
 
 
 def _control_dof(model, control):
@@ -49,13 +52,21 @@ def _control_dof(model, control):
 
 def static_solve(system: System, options: FEOptions = None, load_steps: int = 20,
                  load_factor: float = 1.0, control: dict = None, time: float = 0.0,
-                 max_cuts: int = 10, record=None, probes=None) -> StaticResult:
+                 max_cuts: int = 10, record=None, probes=None, progress=None) -> StaticResult:
     """control: None for load control, or dict(beam=i, end='tip'|'root',
     component='x'|'y'|'theta', value=target) for displacement control.
     record: optional callable(model, lam) after each converged step (for curves).
     probes: fractions of each beam's length; if given, the result's ``series`` holds the
     MODEL.md section 4 columns (omega zero) and the load factor at every step fraction
-    k / load_steps (a cut step is subdivided, but lands on them)."""
+    k / load_steps (a cut step is subdivided, but lands on them).
+
+    A step that does not converge is halved, at most ``max_cuts`` times; then the solve ends
+    with converged False, a status saying where, and a validity "invalid from t = <the step
+    fraction reached> ..." that says why. ``progress(s, 1)`` is called with the step fraction s
+    reached after every converged step and, between them, after any Newton iteration that ends a
+    quarter second or more after the last report; one that raises StopIteration stops the solve
+    there (converged False, stopped True, status "stopped at t = <s> (step fraction) by the
+    caller")."""
     options = options or FEOptions()
     model = Model(system, options)
     ndof = model.ndof
@@ -79,65 +90,79 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
     cuts = 0
     model.evaluate(q, want_tangent=False)
     outputs = _Outputs(model, probes, load_steps, q) if probes is not None else None
-    while s_done < 1.0 - 1e-12:
-        landing = (np.floor(s_done * load_steps + 1e-9) + 1) / load_steps
-        ds = min(ds, landing - s_done)
-        s_new = landing if abs(s_done + ds - landing) <= 1e-12 else s_done + ds
-        q_try, lam_try = q.copy(), lam
-        if not control:
-            lam_try = load_factor * s_new
-        target = u_start + s_new * (control["value"] - u_start) if control else None
-        ok = False
-        for it in range(options.max_newton * 2):
-            f_int = model.evaluate(q_try, scale=1.0, want_tangent=True)
-            # gravity follows the element's field (forces and moments consistent with
-            # the dynamic model); its small configuration derivative is left out of K
-            if has_gravity:
-                f_ref = loads + model.gravity_load(q_try)
-            r = (f_int - lam_try * f_ref)[free]
-            if not np.all(np.isfinite(r)):
-                break
-            rn = float(np.max(np.abs(r)))
-            gap = (target - q_try[cdof]) if control else 0.0
-            if rn <= options.newton_atol + options.newton_rtol * fscale * max(abs(lam_try), 1.0) \
-                    and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
-                ok = True
-                break
-            band = model.band.copy()
-            a = -r.copy()
-            if not band_solve(model.band, model.bw, a):
-                break
-            small = float(np.max(np.abs(a))) <= options.newton_dtol * length_scale
-            if small and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
-                ok = True
-                break
-            if control:
-                b = f_ref[free].copy()
-                if not band_solve(band, model.bw, b):
+    reports = Reports()
+    validity, stopped = "valid", False
+    try:
+        while s_done < 1.0 - 1e-12:
+            landing = (np.floor(s_done * load_steps + 1e-9) + 1) / load_steps
+            ds = min(ds, landing - s_done)
+            s_new = landing if abs(s_done + ds - landing) <= 1e-12 else s_done + ds
+            q_try, lam_try = q.copy(), lam
+            if not control:
+                lam_try = load_factor * s_new
+            target = u_start + s_new * (control["value"] - u_start) if control else None
+            ok = False
+            for it in range(options.max_newton * 2):
+                f_int = model.evaluate(q_try, scale=1.0, want_tangent=True)
+                # gravity follows the element's field (forces and moments consistent with
+                # the dynamic model); its small configuration derivative is left out of K
+                if has_gravity:
+                    f_ref = loads + model.gravity_load(q_try)
+                r = (f_int - lam_try * f_ref)[free]
+                if not np.all(np.isfinite(r)):
                     break
-                dlam = (gap - a[c_row]) / b[c_row]
-                dq = a + dlam * b
-                lam_try += dlam
+                rn = float(np.max(np.abs(r)))
+                gap = (target - q_try[cdof]) if control else 0.0
+                if rn <= options.newton_atol + options.newton_rtol * fscale * max(abs(lam_try), 1.0) \
+                        and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
+                    ok = True
+                    break
+                band = model.band.copy()
+                a = -r.copy()
+                if not band_solve(model.band, model.bw, a):
+                    break
+                small = float(np.max(np.abs(a))) <= options.newton_dtol * length_scale
+                if small and abs(gap) <= 1e-12 * (1 + abs(target if control else 0)) and it > 0:
+                    ok = True
+                    break
+                if control:
+                    b = f_ref[free].copy()
+                    if not band_solve(band, model.bw, b):
+                        break
+                    dlam = (gap - a[c_row]) / b[c_row]
+                    dq = a + dlam * b
+                    lam_try += dlam
+                else:
+                    dq = a
+                q_try[free] += dq
+                if progress is not None and reports.due():
+                    progress(s_done, 1.0)
+                    reports.made()
+            if ok:
+                model.commit()
+                q, lam, s_done = q_try, lam_try, s_new
+                hist["load_factor"].append(lam)
+                hist["controlled"].append(q[cdof] if control else lam)
+                if record is not None:
+                    record(model, lam)
+                if outputs is not None:
+                    outputs.step(q, lam, s_new, s_new == landing)
+                if progress is not None:
+                    progress(s_new, 1.0)
+                    reports.made()
+                ds = min(ds * 1.5, 1.0 / load_steps)
             else:
-                dq = a
-            q_try[free] += dq
-        if ok:
-            model.commit()
-            q, lam, s_done = q_try, lam_try, s_new
-            hist["load_factor"].append(lam)
-            hist["controlled"].append(q[cdof] if control else lam)
-            if record is not None:
-                record(model, lam)
-            if outputs is not None:
-                outputs.step(q, lam, s_new, s_new == landing)
-            ds = min(ds * 1.5, 1.0 / load_steps)
-        else:
-            cuts += 1
-            ds /= 2.0
-            if cuts > max_cuts or ds < 1e-6 / load_steps:
-                status = f"Newton failed at step fraction {s_done:.4g} (load factor {lam:.6g})"
-                converged = False
-                break
+                cuts += 1
+                ds /= 2.0
+                if cuts > max_cuts or ds < 1e-6 / load_steps:
+                    status = f"Newton failed at step fraction {s_done:.4g} (load factor {lam:.6g})"
+                    validity = (f"invalid from t = {s_done:.6g} (step fraction): Newton did not converge beyond "
+                                f"load factor {lam:.6g}, with the step halved {cuts - 1} times")
+                    converged = False
+                    break
+    except StopIteration:
+        if s_done < 1.0 - 1e-12:                 # at the end there is nothing left to stop
+            status, converged, stopped = f"stopped at t = {s_done:.6g} (step fraction) by the caller", False, True
     model.evaluate(q, want_tangent=False)
     return StaticResult(
         converged=converged, status=status, load_factor=lam, q=q,
@@ -146,7 +171,8 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
         section_x=model.sec_x.copy(), section_moment=model.sec_M.copy(),
         section_curvature=model.sec_kappa.copy(), section_axial_strain=model.sec_eps0.copy(),
         eps_p=model.eps_p.copy(), fibre_y=model.fib_y.copy(), history=hist, model=model,
-        steps=outputs.fractions() if outputs else None, series=outputs.series() if outputs else None)
+        steps=outputs.fractions() if outputs else None, series=outputs.series() if outputs else None,
+        validity=validity, stopped=stopped)
 
 
 class _Outputs:

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from . import pacing
 from .equations import reduced_system
 from .model import ModalResult, build, column_names, initial_state
 from .options import ModalOptions
@@ -51,12 +52,15 @@ class _Equilibrium:
         reduced_system(d, 0.0, q.copy(), self.v0, hist, w)
         return self.records.work.Qred[:self.N].copy()
 
-    def jacobian(self, q, lam, r0, steps):
+    def jacobian(self, q, lam, r0, steps, between=None):
+        """By forward differences, column by column; ``between()`` is called after each column."""
         J = np.empty((self.N, self.N))
         for j in range(self.N):
             qj = q.copy()
             qj[j] += steps[j]
             J[:, j] = (self.residual(qj, lam) - r0) / steps[j]
+            if between is not None:
+                between()
         return J
 
     def state(self, q):
@@ -98,7 +102,13 @@ def solve_static(system: System, options: ModalOptions | None = None, load_steps
     control: None for load control up to lambda = 1, or dict(beam=b, end="tip"|"root",
     component="x"|"y"|"theta", value=target) to prescribe that end's coordinate instead.
     A step that does not converge is halved (at most ``max_cuts`` times in a row); the result
-    then holds the steps reached, with a status saying where it stopped.
+    then holds the steps reached, with a status saying where it stopped and a validity "invalid
+    from t = <the step fraction reached>: ..." that says why.
+
+    ``progress(s, 1)`` is called with the step fraction s reached after every landed step and,
+    between them, at least every quarter second or so of wall time (within the Newton iterations
+    and the Jacobian's columns); one that raises StopIteration stops the solve there, with
+    status "stopped at t = <the step fraction> by the caller" and t_fail that fraction.
     """
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))
@@ -129,55 +139,77 @@ def solve_static(system: System, options: ModalOptions | None = None, load_steps
     eq.commit(q, 0.0)
     sample(0.0, eq.state(q), eq.ctx, rows[0])
     lam, s_done, ds, cuts, iterations = 0.0, 0.0, 1.0 / load_steps, 0, 0
-    status = "ok"
-    while s_done < 1.0 - 1e-12:
-        landing = (np.floor(s_done * load_steps + 1e-9) + 1) / load_steps
-        ds = min(ds, landing - s_done)
-        s_new = landing if abs(s_done + ds - landing) <= 1e-12 else s_done + ds
-        q_try, lam_try = q.copy(), (s_new if control is None else lam)
-        target = None if control is None else start + s_new * (control["value"] - start)
-        converged = False
-        for _ in range(max_iterations):
-            iterations += 1
-            r = eq.residual(q_try, lam_try)
-            if not np.all(np.isfinite(r)):
-                break
-            gap = 0.0 if control is None else target - controlled(q_try)
-            if np.abs(r).max() <= tol and abs(gap) <= 1e-12 * length:
-                converged = True
-                break
-            J = eq.jacobian(q_try, lam_try, r, steps)
-            if control is None:
-                dq = np.linalg.solve(J, -r)
+    status, validity = "ok", "valid"
+    reports = pacing.Reports()
+
+    def report_when_due():
+        """A progress report within a step, once a quarter second or so after the last one."""
+        if progress is not None and reports.due():
+            progress(s_done, 1.0)
+            reports.made()
+
+    try:
+        while s_done < 1.0 - 1e-12:
+            landing = (np.floor(s_done * load_steps + 1e-9) + 1) / load_steps
+            ds = min(ds, landing - s_done)
+            s_new = landing if abs(s_done + ds - landing) <= 1e-12 else s_done + ds
+            q_try, lam_try = q.copy(), (s_new if control is None else lam)
+            target = None if control is None else start + s_new * (control["value"] - start)
+            converged = False
+            for _ in range(max_iterations):
+                iterations += 1
+                r = eq.residual(q_try, lam_try)
+                if not np.all(np.isfinite(r)):
+                    break
+                gap = 0.0 if control is None else target - controlled(q_try)
+                if np.abs(r).max() <= tol and abs(gap) <= 1e-12 * length:
+                    converged = True
+                    break
+                J = eq.jacobian(q_try, lam_try, r, steps, between=report_when_due)
+                try:
+                    if control is None:
+                        dq = np.linalg.solve(J, -r)
+                    else:
+                        # bordered system: Q_red is linear in lambda, so d Q_red / d lambda is a difference of one
+                        r_lam = eq.residual(q_try, lam_try + 1.0) - r
+                        g0 = controlled(q_try)
+                        dg = np.empty(eq.N)
+                        for j in range(eq.N):
+                            dg[j] = (controlled(q_try + np.eye(eq.N)[j] * steps[j]) - g0) / steps[j]
+                            report_when_due()
+                        A = np.block([[J, r_lam[:, None]], [dg[None, :], np.zeros((1, 1))]])
+                        sol = np.linalg.solve(A, np.concatenate([-r, [gap]]))
+                        dq, lam_try = sol[:-1], lam_try + sol[-1]
+                except np.linalg.LinAlgError:      # a singular Jacobian: no Newton step from here
+                    break
+                if not np.all(np.isfinite(dq)):
+                    break
+                q_try = q_try + dq
+                report_when_due()
+            if converged:
+                q, lam, s_done, cuts = q_try, lam_try, s_new, 0
+                eq.commit(q, lam)
+                if s_new == landing:
+                    k = len(fractions)
+                    sample(0.0, eq.state(q), eq.ctx, rows[k])
+                    fractions.append(s_new)
+                    factors.append(lam)
+                    if progress is not None:
+                        progress(s_new, 1.0)
+                        reports.made()
+                ds = min(ds * 1.5, 1.0 / load_steps)
             else:
-                # bordered system: Q_red is linear in lambda, so d Q_red / d lambda is a difference of one
-                r_lam = eq.residual(q_try, lam_try + 1.0) - r
-                g0 = controlled(q_try)
-                dg = np.array([(controlled(q_try + np.eye(eq.N)[j] * steps[j]) - g0) / steps[j]
-                               for j in range(eq.N)])
-                A = np.block([[J, r_lam[:, None]], [dg[None, :], np.zeros((1, 1))]])
-                sol = np.linalg.solve(A, np.concatenate([-r, [gap]]))
-                dq, lam_try = sol[:-1], lam_try + sol[-1]
-            if not np.all(np.isfinite(dq)):
-                break
-            q_try = q_try + dq
-        if converged:
-            q, lam, s_done, cuts = q_try, lam_try, s_new, 0
-            eq.commit(q, lam)
-            if s_new == landing:
-                k = len(fractions)
-                sample(0.0, eq.state(q), eq.ctx, rows[k])
-                fractions.append(s_new)
-                factors.append(lam)
-                if progress is not None:
-                    progress(s_new, 1.0)
-            ds = min(ds * 1.5, 1.0 / load_steps)
-        else:
-            cuts += 1
-            ds /= 2.0
-            if cuts > max_cuts:
-                status = f"Newton failed at step fraction {s_done:.4g} (load factor {lam:.6g})"
-                break
+                cuts += 1
+                ds /= 2.0
+                if cuts > max_cuts:
+                    status = f"Newton failed at step fraction {s_done:.4g} (load factor {lam:.6g})"
+                    # no equilibrium found beyond s_done: nothing the solve gives there can be trusted
+                    validity = (f"invalid from t = {s_done:.6g} (step fraction): Newton did not converge beyond "
+                                f"load factor {lam:.6g}, with the step halved {max_cuts} times")
+                    break
+    except StopIteration:
+        if s_done < 1.0 - 1e-12:                # at the end there is nothing left to stop
+            status = f"stopped at t = {s_done:.6g} (step fraction) by the caller"
     names = column_names(len(system.beams), probes)
     kept = rows[:len(fractions)]
     series = {name: kept[:, k].copy() for k, name in enumerate(names)}
@@ -186,6 +218,6 @@ def solve_static(system: System, options: ModalOptions | None = None, load_steps
     return ModalResult(
         t=np.array(fractions), series=series,
         stats={"wall_time": wall, "steps": len(fractions) - 1, "newton_iterations": iterations},
-        status=status, t_fail=None if status == "ok" else s_done,
+        status=status, t_fail=None if status == "ok" else s_done, validity=validity,
         metadata={"analysis": "static", "abscissa": "load_factor" if control is None else "control_fraction",
-                  "probes": list(probes), "options": opts.as_dict(), "coordinates": int(eq.N)})
+                  "probes": list(probes), "options": opts.as_dict(), "coordinates": int(eq.N), "validity": validity})

@@ -39,22 +39,22 @@ def fem_system(scene: Scene) -> fe.System:
 def run_fem(scene: Scene, progress=None, snapshot_times=(), **overrides) -> fe.FEResult:
     """The FE reference keeps a snapshot at every output sample; ``snapshot_times`` picks from them later."""
     if scene.analysis.static:
-        return run_fem_static(scene, **overrides)
+        return run_fem_static(scene, progress=progress, **overrides)
     return fe.simulate(fem_system(scene), scene.duration, scene.output_interval, fem_options(scene, **overrides),
                        progress=progress, probes=scene.probes)
 
 
-def run_fem_static(scene: Scene, **overrides) -> fe.FEResult:
+def run_fem_static(scene: Scene, progress=None, **overrides) -> fe.FEResult:
     """The static solver's curve as a result: ``t`` the step fractions, the series at each."""
     options = fem_options(scene, **overrides)
     static_solve = fe.static_solve          # its first use imports the FE model: no part of the solve's time
     wall0 = time.perf_counter()
     res = static_solve(fem_system(scene), options, load_steps=scene.analysis.load_steps,
-                       control=control_of(scene), probes=scene.probes)
+                       control=control_of(scene), probes=scene.probes, progress=progress)
     wall = time.perf_counter() - wall0
     done = res.steps[-1] if len(res.steps) else 0.0
     return fe.FEResult(t=res.steps, series=res.series, status=res.status,
-                       t_fail=None if res.converged else float(done),
+                       t_fail=None if res.converged else float(done), validity=res.validity,
                        stats={"wall_time": wall, "steps": len(res.steps) - 1},
                        metadata={"analysis": "static", "abscissa": "load_factor" if scene.analysis.control is None
-                                 else "control_fraction", "probes": list(scene.probes)})
+                                 else "control_fraction", "probes": list(scene.probes), "validity": res.validity})
