@@ -88,8 +88,9 @@ def assert_interrupted(out, duration, interval):
 
 
 def test_a_signal_stops_a_modal_run_of_costly_tiny_steps_within_seconds(tmp_path):
-    """A 400 x 400 fibre grid (about 2 ms a step here) held to steps of 1 us: a call of 2000 steps
-    took 4 s and an output pause 10,000 steps (17 s) before the calls were paced."""
+    """A 400 x 400 fibre grid (1 to 2 ms a step here) held to steps of 1 us: before the calls were
+    paced, a call of 2000 steps took 2 to 4 s and the first progress report, at the first output
+    pause (10,000 steps), came 10 to 17 s after the start."""
     path = costly_pendulum(tmp_path, 1.0, **{"grid = [20, 10]": "grid = [400, 400]\nmax_step = 1e-6"})
     out = tmp_path / "partial.modal.h5"
     exited, code, stderr = run_and_signal(path, "modal", out)
