@@ -45,9 +45,12 @@ class ShapeFunctions:
         g, w = gauss_legendre(points)
         xi = 0.5 * (g[None, :] + 1.0) * x[:, None]                 # (len(x), points)
         wx = 0.5 * w[None, :] * x[:, None]
-        _, _, _, d2, _ = self(xi.ravel())
-        d2 = d2.reshape(len(x), points, self.n)
-        return np.einsum("ag,agi,agj->aij", wx, d2, d2)
+        # phi2' is zero in the axial modes' slots: only the transverse block of H is summed
+        d2 = modes.transverse(self.transverse_family, xi.ravel(), self.length, self.n_transverse)[1]
+        d2 = d2.reshape(len(x), points, self.n_transverse)
+        h = np.zeros((len(x), self.n, self.n))
+        h[:, self.n_axial:, self.n_axial:] = np.einsum("ag,agi,agj->aij", wx, d2, d2)
+        return h
 
 
 @dataclass
@@ -84,11 +87,13 @@ def gauss_on_beam(length: float, points: int):
     return 0.5 * length * (g + 1.0), 0.5 * length * w
 
 
-def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48) -> BeamInvariants:
+def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48,
+                    inner_points: int | None = None) -> BeamInvariants:
     """Every constant of the mass matrix, the right-hand side and the stiffness.
 
-    Sine modes up to a few half-waves times polynomials up to x^2 are integrated to
-    round-off by 48 Gauss points; the option exists for many modes.
+    ``points`` Gauss points on the beam (ModalOptions.gauss_points integrate every product to
+    round-off); ``inner_points`` those of the foreshortening's inner rule on each [0, x] (as many
+    as ``points`` if not given; ModalOptions.foreshortening_points).
     """
     l, mu = beam.length, beam.mass_per_length
     x, w = gauss_on_beam(l, points)
@@ -112,5 +117,13 @@ def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48) -> Bea
         D=gram(dphi2, dphi2, 0.5 * wm * (l**2 - x**2)),
         K=ES * gram(dphi1, dphi1, w) + EI * gram(ddphi2, ddphi2, w),
         H_tip=gram(dphi2, dphi2, w),
-        N=np.einsum("g,gi,gkj->ikj", wm, phi1, shapes.foreshortening(x, points)),
+        N=_foreshortening_mass(wm, phi1, shapes.foreshortening(x, inner_points or points), shapes.n_axial),
     )
+
+
+def _foreshortening_mass(wm, phi1, h, n_axial):
+    """N[i, k, j] = int mu phi1_i H_kj, summed over the transverse block of H only (zero elsewhere)."""
+    n = phi1.shape[1]
+    N = np.zeros((n, n, n))
+    N[:, n_axial:, n_axial:] = np.einsum("g,gi,gkj->ikj", wm, phi1, h[:, n_axial:, n_axial:])
+    return N

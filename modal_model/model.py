@@ -86,7 +86,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         l = bm.length
         sh = ShapeFunctions(l, lay.n_axial, lay.n_transverse, opts.axial_family, opts.transverse_family)
         shapes_of.append(sh)
-        inv = beam_invariants(bm, sh, opts.gauss_points)
+        inv = beam_invariants(bm, sh, opts.gauss_points, opts.foreshortening_points)
         bd.length[b], bd.m[b], bd.E1[b], bd.J11[b] = l, inv.m, inv.E1, inv.J11
         bd.E[b], bd.EI[b] = bm.youngs_modulus, bm.youngs_modulus * bm.second_moment
         bd.sigma_y[b], bd.hardening[b] = bm.yield_stress or 0.0, bm.hardening_modulus
@@ -106,7 +106,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
             x, w = gauss_on_beam(l, nq)
             bd.xq[b], bd.wq_mu[b] = x, w * bm.mass_per_length
             bd.phi1q[b], _, bd.phi2q[b], _, _ = sh(x)
-            bd.Hq[b] = sh.foreshortening(x, opts.gauss_points)
+            bd.Hq[b] = sh.foreshortening(x, opts.foreshortening_points)
         if plastic[b]:
             _, dphi1, _, _, ddphi2 = sh((np.arange(n1) + 0.5) * l / n1)
             bd.cell_dphi1[b], bd.cell_ddphi2[b] = dphi1.T, ddphi2.T
@@ -115,7 +115,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         xp = np.asarray(probes, float) * l
         bd.probe_x[b] = xp
         bd.probe_phi1[b], bd.probe_dphi1[b], bd.probe_phi2[b], _, bd.probe_ddphi2[b] = sh(xp)
-        bd.probe_H[b] = sh.foreshortening(xp, opts.gauss_points)
+        bd.probe_H[b] = sh.foreshortening(xp, opts.foreshortening_points)
         _, bd.station_dphi1[b], bd.station_phi2[b], bd.station_dphi2[b], _ = sh(validity.STATIONS * l)
         dy = bm.height / nl
         bd.probe_y[b] = np.concatenate([(np.arange(nl) + 0.5) * dy - bm.height / 2, [-bm.height / 2, bm.height / 2]])
@@ -250,7 +250,7 @@ def _snapshot(system: System, opts: ModalOptions, data, hist, w, shapes_of):
         p = w.p[b]
         u1 = x + phi1 @ p
         if level >= stiffening.FIRST_ORDER:
-            u1 -= 0.5 * np.einsum("j,aij,i->a", p, sh.foreshortening(x, opts.gauss_points), p)
+            u1 -= 0.5 * np.einsum("j,aij,i->a", p, sh.foreshortening(x, opts.foreshortening_points), p)
         u2 = phi2 @ p
         c, s = np.cos(w.theta[b]), np.sin(w.theta[b])
         positions.append(np.column_stack([w.r0[b, 0] + c * u1 - s * u2, w.r0[b, 1] + s * u1 + c * u2]))

@@ -140,6 +140,17 @@ class ModalOptions:
         """
         return max(self.quadrature_points, 3 * max(self.n_axial, self.transverse_modes) + 12)
 
+    @property
+    def foreshortening_points(self) -> int:
+        """The Gauss points of the inner rule of H(x) = int_0^x phi2'^T phi2' dxi, one rule per x.
+
+        H on [0, x] is as smooth as on [0, l], so the count that integrates the modes' products on
+        the beam does on every part of it; more only costs (points^2 n^2 work and memory: 1000 points
+        and 80 modes took 70 s and 640 MB). At least the default 48, the rule the paper's scenes use.
+        """
+        floor = max(SPECS["quadrature_points"].default, 3 * max(self.n_axial, self.transverse_modes) + 12)
+        return min(self.gauss_points, floor)
+
     def as_dict(self) -> dict:
         return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
                 for f in fields(self)}

@@ -94,10 +94,26 @@ def test_the_models_gauss_rule_integrates_every_invariant_to_round_off(family):
     for n in (1, 2, 3, 5, 8, 12, 13, 20, 40):
         opts = ModalOptions(axial_modes=n, transverse_modes=n, transverse_family=family, quadrature_points=8)
         shapes = ShapeFunctions(beam.length, n, n, "fixed-free", family)
-        used = beam_invariants(beam, shapes, opts.gauss_points)
+        used = beam_invariants(beam, shapes, opts.gauss_points, opts.foreshortening_points)
         longer = beam_invariants(beam, shapes, opts.gauss_points + 24)
         for key in ("Y1", "Y2", "Z11", "Z12", "W11", "W12", "W22", "C", "D", "K", "H_tip", "N"):
             a, b = getattr(used, key), getattr(longer, key)
             assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b)), (family, n, key)
     old_rule = beam_invariants(beam, shapes, 48)
     assert np.max(np.abs(old_rule.K - longer.K)) > 1e-3 * np.max(np.abs(longer.K))
+
+
+def test_the_foreshortenings_inner_rule_needs_no_more_points_than_the_modes_ask():
+    """With 200 outer points the inner rule of H(x) on each [0, x] keeps the modes' count (60 for
+    16 + 16 modes): N and the full kinematics' H at the nodes agree with the 200-point inner rule
+    to 1e-12 of their largest entry."""
+    beam = Beam(**PAPER)
+    opts = ModalOptions(axial_modes=16, transverse_modes=16, transverse_family="cantilever", quadrature_points=200)
+    assert opts.foreshortening_points == 60 < opts.gauss_points == 200
+    shapes = ShapeFunctions(beam.length, 16, 16, "fixed-free", "cantilever")
+    inner = beam_invariants(beam, shapes, opts.gauss_points, opts.foreshortening_points)
+    full = beam_invariants(beam, shapes, opts.gauss_points)
+    assert np.max(np.abs(inner.N - full.N)) <= 1e-12 * np.max(np.abs(full.N))
+    x, _ = _gauss(opts.gauss_points, beam.length)
+    h_inner, h_full = shapes.foreshortening(x, opts.foreshortening_points), shapes.foreshortening(x, opts.gauss_points)
+    assert np.max(np.abs(h_inner - h_full)) <= 1e-12 * np.max(np.abs(h_full))
