@@ -12,7 +12,7 @@ from modal_model.options import OptionError
 
 from .runs import results
 from .runs.folders import FolderError
-from .runs.run import MODELS, RunInterrupted, default_output, run_scene
+from .runs.run import MAX_ESTIMATE, MODELS, RunInterrupted, default_output, estimated, refuse_if_too_long, run_scene
 from .scenes.reader import FEM_RESOLUTIONS, SceneError, load_scene
 
 
@@ -26,10 +26,14 @@ def _run(args) -> int:
     scenes = [load_scene(path) for path in args.scenes]
     for scene in scenes:                # every output, before the first run computes
         results.check_writable(args.out or default_output(scene, args.model))
+    estimates = [estimated(scene, args.model) for scene in scenes]      # and every cost
+    for scene, estimate in zip(scenes, estimates):
+        refuse_if_too_long(scene, estimate, args.max_estimate, args.force)
     status = 0
     for k, (path, scene) in enumerate(zip(args.scenes, scenes)):
         try:
-            out, res = run_scene(scene, args.model, out=args.out, progress=not args.quiet, signals=True)
+            out, res = run_scene(scene, args.model, out=args.out, progress=not args.quiet, signals=True,
+                                 estimate=estimates[k])
         except RunInterrupted as e:
             rest = args.scenes[k + 1:]
             print(f"{path}: {e}" + (f"; not run: {', '.join(rest)}" if rest else ""), file=sys.stderr)
@@ -43,7 +47,9 @@ def _run(args) -> int:
                   f"the {len(res.t)} samples computed so far are in {out}", file=sys.stderr)
             status = 1
         else:
-            print(f"{out}  ({res.stats['wall_time']:.2f} s wall, {res.stats['steps']} steps)")
+            guess = estimates[k]
+            print(f"{out}  ({res.stats['wall_time']:.2f} s wall, {res.stats['steps']} steps"
+                  + (f"; estimated {guess.seconds:.2g} s, {guess.steps} steps" if guess else "") + ")")
         validity = getattr(res, "validity", "valid")
         if validity != "valid":
             print(f"{path}: the {args.model} model is {validity}; its results after that are outside what it "
@@ -92,6 +98,8 @@ def _compare(args) -> int:
     scene = load_scene(args.scene)
     paths = {"modal": args.modal_result, "fem": args.fem_result}
     missing = [m for m in MODELS if not paths[m]]
+    if "modal" in missing:                  # refused before anything runs
+        refuse_if_too_long(scene, estimated(scene, "modal"), args.max_estimate, args.force)
     try:
         if missing:
             tasks = [Task(str(scene.path), m, str(Path(args.out) / f"{scene.name}.{m}.h5")) for m in missing]
@@ -159,6 +167,25 @@ def positive_seconds(text: str) -> float:
     return value
 
 
+def estimate_limit(text: str) -> float:
+    """A wall-time limit in s: finite and > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"{text} must be a finite number of seconds > 0")
+    return value
+
+
+def _estimate_options(p: argparse.ArgumentParser, force: bool = True):
+    p.add_argument("--max-estimate", type=estimate_limit, default=MAX_ESTIMATE, metavar="SECONDS",
+                   help=f"refuse a modal run whose estimated wall time is above this (default {MAX_ESTIMATE:g} s); "
+                        "the estimate is printed above the progress bar")
+    if force:
+        p.add_argument("--force", action="store_true", help="run a modal run estimated above --max-estimate anyway")
+
+
 def at_least_one(text: str) -> int:
     """A count: a whole number >= 1."""
     try:
@@ -193,7 +220,8 @@ def _study(args) -> int:
     store = None if args.no_store else Store(args.store)
     study = run_study(scene, list(dict.fromkeys(points)), out, reference_file=args.reference,
                       reference_resolution=args.reference_resolution, jobs=args.jobs, store=store,
-                      progress=not args.quiet, scheduler=args.scheduler)
+                      progress=not args.quiet, scheduler=args.scheduler, max_estimate=args.max_estimate,
+                      force=args.force)
     csv_path, html_path = write_outputs(study, out)
     print(f"{len(study.rows)} points: {csv_path}, {html_path}")
     for f in study.failures:
@@ -295,6 +323,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--model", choices=MODELS, default="modal")
     r.add_argument("--out", help="result file (default results/<scene>.<model>.h5)")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    _estimate_options(r)
     r.set_defaults(func=_run)
     e = sub.add_parser("export", help="write a result file's time series as CSV (MODEL.md section 4 columns)")
     e.add_argument("result")
@@ -319,7 +348,9 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--jobs", type=at_least_one, default=2, help="runs in parallel (default 2)")
     c.add_argument("--quiet", action="store_true", help="no progress bar")
     c.add_argument("--force", action="store_true", help="compare results that do not match the scene (another "
-                                                         "or edited scene, swapped models, a shorter run), with warnings")
+                                                         "or edited scene, swapped models, a shorter run), with warnings; "
+                                                         "and run a modal run estimated above --max-estimate")
+    _estimate_options(c, force=False)
     c.set_defaults(func=_compare)
     rp = sub.add_parser("report", help="run both models on scenes (default: every bundled scene) and write the "
                                        "HTML validation report")
@@ -354,6 +385,7 @@ def parser() -> argparse.ArgumentParser:
                                                                       "e.g. M_mid_1.rms_rel=0.01")
     st.add_argument("--write-scene", metavar="FILE", help="with --target: write the scene with that configuration")
     st.add_argument("--quiet", action="store_true", help="no progress bar")
+    _estimate_options(st)
     st.set_defaults(func=_study)
     rg = sub.add_parser("regress", help="run scenes (short versions) and compare both models with their golden "
                                         "baselines; exits 1 naming every quantity that moved beyond its tolerance")

@@ -6,6 +6,9 @@ grid, beams joined by revolute hinges.  A run is a pure function of its inputs:
 
     from modal_model import Beam, Pin, System, ModalOptions, simulate
     result = simulate(System(beams=(Beam(...),), joints=(Pin(0),)), 2.0, 1e-3, ModalOptions())
+
+``estimate`` (same arguments) says beforehand how many steps and how much wall time that run
+will take, and what limits its step.
 """
 import importlib
 
@@ -13,7 +16,8 @@ import importlib
 # (all a scene reader needs) then load without the compiled model and numba
 _MODULES = {"Beam": "system", "Clamp": "system", "EndLoad": "system", "Hinge": "system", "Pin": "system",
             "RotationHistory": "system", "System": "system", "ModalOptions": "options", "OptionError": "options",
-            "documentation": "options", "ModalResult": "model", "SimulationFailed": "model", "simulate": "model"}
+            "documentation": "options", "ModalResult": "model", "SimulationFailed": "model", "simulate": "model",
+            "CostEstimate": "cost", "estimate": "cost"}
 
 __all__ = list(_MODULES)
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import signal
+import sys
 from pathlib import Path
 
 from tqdm import tqdm
@@ -12,13 +13,59 @@ from dataclasses import asdict, is_dataclass
 from . import snapshots
 from .files import why_not_written, write_atomic
 from .results import ResultWriteError, check_writable, write_result
-from ..scenes.reader import Scene
+from ..scenes.reader import Scene, SceneError
 from ..scenes.to_fem import fem_options, run_fem
-from ..scenes.to_modal import run_modal
+from ..scenes.to_modal import cheaper_modal, estimate_modal, modal_options, run_modal
 
 MODELS = ("modal", "fem")
 XDMF_FRAME_INTERVAL = 0.01        # s
 RUNNERS = {"modal": run_modal, "fem": run_fem}
+MAX_ESTIMATE = 3600.0             # s: a modal run estimated to take longer is refused unless forced
+
+
+def estimated(scene: Scene, model: str, **overrides):
+    """The modal run's CostEstimate (modal_model.cost), or None: the FE model, and statics, have none."""
+    if model != "modal" or scene.analysis.static:
+        return None
+    return estimate_modal(scene, **overrides)
+
+
+class EstimateTooLong(SceneError):
+    """A modal run estimated above the limit, refused before it computes: names the option that makes
+    it cost what it does, and cheaper choices with their estimates."""
+
+    def __init__(self, scene: Scene, estimate, limit: float, force_option: str = "--force", origin: str = "",
+                 **overrides):
+        from modal_model.cost import duration_text, responsible
+
+        self.estimate, self.limit = estimate, limit
+        choices = cheaper_modal(scene, estimate, **overrides)
+        key, value = responsible(estimate, modal_options(scene, **overrides), choices)
+        shown = f"[{', '.join(map(str, value))}]" if isinstance(value, tuple) else f"{value!r}" \
+            if isinstance(value, str) else f"{value:g}" if isinstance(value, float) else f"{value}"
+        mode = estimate.mode
+        if key in ("axial_modes", "transverse_modes") and mode is not None and mode.option == key:
+            what = (f"{shown} puts {mode.family} mode {mode.number} of beam {mode.beam + 1} (omega = "
+                    f"{mode.omega:.3g} rad/s) into the run, and {estimate.why().partition(' at ')[0]} "
+                    f"holds its step to {estimate.step:.2g} s")
+        elif key == "max_step":
+            what = f"{shown} s holds the step"
+        else:
+            what = (f"{shown} makes a right-hand side cost {estimate.seconds_per_rhs * 1e6:.3g} us and a step's "
+                    f"commit {estimate.seconds_per_step * 1e6:.3g} us, at steps limited by {estimate.why()}")
+        cheaper = "; ".join(c.describe() for c in choices)
+        message = (f"{what}: {origin}the run is estimated at {estimate.steps:.2g} steps, about "
+                   f"{duration_text(estimate.seconds)}, above the limit of {duration_text(limit)} "
+                   f"(--max-estimate {limit:g})" + (f"; cheaper: {cheaper}" if cheaper else "")
+                   + f"; or give {force_option} to run it anyway")
+        super().__init__(scene.path, f"modal.{key}", message)
+
+
+def refuse_if_too_long(scene: Scene, estimate, limit: float | None, force: bool, force_option: str = "--force",
+                       origin: str = "", **overrides):
+    """Raise EstimateTooLong where the estimate is above ``limit`` s and the run is not forced."""
+    if estimate is not None and limit is not None and not force and estimate.seconds > limit:
+        raise EstimateTooLong(scene, estimate, limit, force_option, origin, **overrides)
 
 
 def default_output(scene: Scene, model: str) -> Path:
@@ -76,8 +123,12 @@ class _SignalsStop:
 
 
 def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_progress=None,
-              signals: bool = False, **overrides):
+              signals: bool = False, estimate=None, **overrides):
     """Run one model on a scene and write its result file; returns (path, result).
+
+    A modal run is estimated first (``estimated``, or the ``estimate`` given): the estimate is
+    shown above the progress bar and kept in the result's stats beside the measured figures
+    (``estimated_wall_time``, ``estimated_steps``, ...).
 
     ``on_progress(t, t_end)``, if given, is called as the run advances (besides the progress bar).
     The output path is checked before computing (results.ResultError). With ``signals`` (main thread
@@ -89,13 +140,16 @@ def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_prog
         raise ValueError(f"unknown model {model!r}; available: {', '.join(MODELS)}")
     out = check_writable(out or default_output(scene, model))
     with _SignalsStop(signals) as caught:
-        path, result = _run_and_write(scene, model, out, progress, on_progress, caught, overrides)
+        path, result = _run_and_write(scene, model, out, progress, on_progress, caught, overrides, estimate)
     if caught.received is not None:
         raise RunInterrupted(path, result, model, caught.received)
     return path, result
 
 
-def _run_and_write(scene, model, out, progress, on_progress, caught, overrides):
+def _run_and_write(scene, model, out, progress, on_progress, caught, overrides, estimate=None):
+    estimate = estimate or estimated(scene, model, **overrides)
+    if estimate is not None and progress:
+        print(f"{scene.name} [{model}]: {estimate.describe()}", file=sys.stderr, flush=True)
     bar = tqdm(total=scene.duration, desc=f"{scene.name} [{model}]", unit="sim s", disable=not progress,
                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
     stop_asked = False
@@ -126,6 +180,8 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides):
         series["W_ext"] = result.extra["W_ext"]      # work of end loads and clamps: closes the energy balance
     shapes = (snapshots.from_modal(result) if model == "modal"
               else snapshots.from_fem(result, scene, scene.picture_times))
+    if estimate is not None:
+        result.stats.update(estimate.as_stats())
     stats = {k: (v if isinstance(v, (int, float, str, bool)) else json.dumps(v, default=str))
              for k, v in result.stats.items()}
     path = write_result(out, model=model, scene=scene, t=result.t,

@@ -43,3 +43,18 @@ def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm
     return mm.simulate(modal_system(scene), scene.duration, scene.output_interval,
                        modal_options(scene, **overrides), probes=scene.probes, progress=progress,
                        snapshot_times=snapshot_times)
+
+
+def estimate_modal(scene: Scene, **overrides):
+    """The cost of ``run_modal`` on a dynamic scene, estimated before it runs (modal_model.cost)."""
+    from modal_model.cost import estimate
+    return estimate(modal_system(scene), scene.duration, scene.output_interval, modal_options(scene, **overrides),
+                    probes=scene.probes, snapshot_times=scene.picture_times)
+
+
+def cheaper_modal(scene: Scene, current, **overrides) -> list:
+    """Cheaper options for a dynamic scene's modal run, each estimated (modal_model.cost.cheaper_choices)."""
+    from modal_model.cost import cheaper_choices
+    return cheaper_choices(modal_system(scene), scene.duration, scene.output_interval,
+                           modal_options(scene, **overrides), probes=scene.probes,
+                           snapshot_times=scene.picture_times, current=current)

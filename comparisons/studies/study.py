@@ -17,6 +17,7 @@ from ..metrics.compare import compare_results
 from ..runs import folders
 from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import check_against_scene
+from ..runs.run import estimated, refuse_if_too_long
 from .distributed import run_on_dask
 from ..runs.results import read_result
 from ..scenes.reader import Scene, fem_options_from
@@ -71,10 +72,16 @@ def resolution(name: str, refinements: int = 0) -> Point:
 
 
 def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, reference_resolution="reference",
-              jobs: int = 2, store: Store | None = Store(), progress: bool = True, scheduler: str | None = None) -> Study:
+              jobs: int = 2, store: Store | None = Store(), progress: bool = True, scheduler: str | None = None,
+              max_estimate: float | None = None, force: bool = False) -> Study:
     """Run what the store lacks (local processes, or the Dask scheduler at ``scheduler``), then judge
     every point against the reference: the reference file given (an FE result of this scene), or
     the FE reference at ``reference_resolution``.
+
+    Every modal point's row holds its estimated wall time (``estimated_wall_s``, modal_model.cost)
+    beside the measured one (``wall_s``): the estimate its run made before it started, kept in its
+    result. With ``max_estimate`` (s), a modal point still to run whose estimate is above it is
+    refused (runs.run.EstimateTooLong) before anything runs, unless ``force``.
 
     ``out_dir`` and the store must each be empty, new or beamval's own (runs/folders.py): a folder
     holding anything else is refused (folders.FolderError) before anything is computed."""
@@ -95,9 +102,14 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
     def place(p: Point) -> Path:
         return store.path(scene, p.model, p.options)
 
+    todo = [p for p in wanted if not keep or not store.usable(scene, p.model, p.options)[0]]
+    if max_estimate is not None and not force:      # before anything is written or run
+        for p in todo:
+            if p.model == "modal":
+                refuse_if_too_long(scene, estimated(scene, "modal", **p.options), max_estimate, force,
+                                   origin=f"the study's point {p.label!r}: ", **p.options)
     folders.claim(out, STUDY)              # before the store's: the store may lie inside it
     store.claim()
-    todo = [p for p in wanted if not keep or not store.usable(scene, p.model, p.options)[0]]
     tasks = [Task(str(scene.path), p.model, str(place(p)), p.overrides) for p in todo]
     if not tasks:
         outcomes = []
@@ -127,7 +139,8 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
         if not study.quantities:
             study.quantities = [r["quantity"] for r in cmp.rows]
         row = {"model": p.model, **{k: v for k, v in p.overrides}, "label": p.label, "status": res.status,
-               "wall_s": float(res.stats.get("wall_time", math.nan)), "steps": res.stats.get("steps"),
+               "wall_s": float(res.stats.get("wall_time", math.nan)),
+               "estimated_wall_s": _estimated_wall(scene, p, res), "steps": res.stats.get("steps"),
                "rhs_evaluations": res.stats.get("rhs_evaluations"),
                "newton_iterations": res.stats.get("newton_iterations")}
         for r in cmp.rows:
@@ -136,6 +149,15 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
         study.rows.append(row)
     mark_pareto(study)
     return study
+
+
+def _estimated_wall(scene: Scene, p: Point, res) -> float | None:
+    """The wall time the point's run estimated for itself before it ran (None for the FE model);
+    estimated now for a modal result from before the runs kept their estimates."""
+    if p.model != "modal" or scene.analysis.static:
+        return None
+    kept = res.stats.get("estimated_wall_time")
+    return float(kept) if kept is not None else float(estimated(scene, "modal", **p.options).seconds)
 
 
 def mark_pareto(study: Study):
@@ -153,10 +175,11 @@ def mark_pareto(study: Study):
 
 
 def columns(study: Study) -> list[str]:
-    swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "wall_s", "steps",
-                                                        "rhs_evaluations", "newton_iterations", "pareto"}
+    swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "wall_s", "estimated_wall_s",
+                                                        "steps", "rhs_evaluations", "newton_iterations", "pareto"}
                    - {f"{q}.{m}" for q in study.quantities for m in METRICS} - {f"pareto.{q}" for q in study.quantities})
-    return (["model"] + swept + ["label", "status", "wall_s", "steps", "rhs_evaluations", "newton_iterations"]
+    return (["model"] + swept + ["label", "status", "wall_s", "estimated_wall_s", "steps", "rhs_evaluations",
+                                 "newton_iterations"]
             + [f"{q}.{m}" for q in study.quantities for m in METRICS] + ["pareto"]
             + [f"pareto.{q}" for q in study.quantities])
 

@@ -1,0 +1,601 @@
+"""What a modal run will cost, estimated before it runs: steps, right-hand sides and wall time.
+
+A run's cost is its number of steps times what a step costs. The step is the tightest of three
+limits:
+
+- the stability of the explicit method on the imaginary axis at the stiffest frequency it
+  integrates, ``|h omega| = STABILITY[integrator]`` (as the controllers run them, see
+  ``integrators.py``); Radau has no such limit;
+- the accuracy the tolerances ask for (``accuracy_step``): the system's vibrations (the modes of
+  its linearised equations at the start, ``vibration``) have the amplitudes a sudden load gives
+  them, and a method whose local error grows like h^q leaves an error of about
+  ``ACCURACY * (h omega)^q`` of each per step, which its controller holds to atol and rtol in its
+  root-mean-square norm over the state;
+- the scene's ``max_step``.
+
+The cost of a step is what its right-hand sides, its commit and the output samples cost on
+*this* system, measured on the built model by a handful of calls of the compiled kernels
+(``_time_kernels``), not looked up by size. Radau steps in Python (scipy): its right-hand side
+is timed as Radau calls it, through Python, and its own machinery (Newton iterations, LU
+factorisations, step control) by stepping scipy's Radau on a linear system of the same size.
+
+The constants were fitted on the bundled scenes and the edge cases of the option tables;
+``benchmarks/cost_estimate.py`` prints estimate against measurement for them. The aim is a
+factor of 3, not a forecast. What the estimate cannot see coming: vibration that the run
+excites later than its start (a prescribed motion that starts smoothly from rest, a load that
+ramps: the estimate then falls back on the stability limit, or on the tolerances' limit for
+the elasto-plastic beams' yield events, ``YIELD_AXIAL_VELOCITY``), and a run that fails early.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numba import njit
+
+from .equations import rhs
+from .options import ModalOptions
+from .outputs import commit, row_width, sample
+from .system import Pin, System
+
+# |h omega| on the imaginary axis at which each explicit method's controller settles when the
+# stiffest frequency sets the step. RK4's stability boundary there is 2.83; DOPRI5's polynomial is
+# weakly unstable beyond about 1 and its error estimate holds it there. Measured on the paper's
+# single pendulum with dynamic axial modes: 2.74 to 2.83 for RK4, 1.07 to 1.13 for DOPRI5. omega is
+# the system's stiffest frequency: the stiffest mode's own sqrt(K_ii / M_ii), or the stiffest of the
+# coupled ones where higher (beam 2 of the double pendulum raises beam 1's third axial frequency
+# from 4.08e4 to 4.75e4 rad/s).
+STABILITY = {"rk4": 2.8, "dopri5": 1.1}
+# right-hand sides per attempted step (the first-same-as-last stage is the next step's first)
+STAGES = {"rk4": 4, "dopri5": 6}
+# q: the local error that the method's error estimate measures grows like h^q
+ERROR_POWER = {"rk4": 4, "dopri5": 5, "radau": 4}
+# the error per step, as a multiple of (h omega)^q times the amplitude, that each controller
+# settles at (fitted on the paper's single and double pendulums with quasi-static axial modes,
+# 1 to 40 transverse modes, atol 1e-12 to 1e-4, rtol 1e-9 to 1e-4, both velocity_atol: the
+# estimated steps are 0.74 to 1.13 of the measured ones for DOPRI5 and RK4, 0.87 to 1.35 for Radau)
+ACCURACY = {"rk4": 0.02, "dopri5": 0.002, "radau": 0.012}
+# rejected steps per accepted one: at the stability limit the controllers overshoot and retry
+# (RK4 about 0.15, DOPRI5 0.25 to 0.3); where accuracy sets the step, fewer are rejected
+REJECTED = {("rk4", "stability"): 0.15, ("dopri5", "stability"): 0.3,
+            ("rk4", "accuracy"): 0.05, ("dopri5", "accuracy"): 0.08}
+# the axial vibration, in m/s, that the fibre grid's yield events keep exciting in an elasto-plastic
+# beam with dynamic axial modes: fitted on the paper's elasto-plastic pendulums with a uniform atol
+# (RK4 and Radau then resolve it at h omega of about 0.8, where the scene's tolerances give 2.8);
+# at a tenth and a hundredth of the yield stress the steps changed by less than a factor of 2
+YIELD_AXIAL_VELOCITY = 4.5e-7
+# a freely swinging frame: its typical angle (rad) and its typical rate as a fraction of
+# sqrt(|g| E1 / J11), for the rtol share of the angle's and its rate's tolerance
+SWING = 1.0
+SWING_RATE = 0.5
+FIRST_STEP = 1e-5          # s: the explicit driver's first step (or the output interval, if shorter)
+GROWTH = 10.0              # the controllers grow a step at most tenfold
+# Radau (scipy) per accepted step, measured on the paper's scenes: right-hand sides of its Newton
+# iterations (elastic 7.3, elasto-plastic 6 to 9), and Jacobians (n + 1 right-hand sides each, by
+# finite differences), which yield events make it recompute: 0.002 a step elastic, 0.03 to 0.4
+RADAU_RHS_PER_STEP = 7.3
+RADAU_JACOBIANS_PER_STEP = {False: 0.002, True: 0.2}
+# scipy's Radau per step on the modal model, against the same on a linear system of its size: more
+# Newton iterations, and the stepper's own Python per step (fitted on the paper's scenes: 2.0 to 2.3)
+RADAU_MACHINERY = 2.0
+# simulate's compiled driver is loaded from numba's cache at its first call in a process: about
+# LOAD_FACTOR times as long as the timing kernel took to load (it holds the same kernels and the
+# driver); where the timing kernel had to be compiled, that gives no measure, and LOAD_ALLOWANCE s
+LOAD_FACTOR = 2.0
+LOAD_ALLOWANCE = 0.15
+# simulate's build, against the estimate's own just before it: the second build of large arrays in a
+# process is quicker (the memory is already the process's); measured 0.4 to 0.7 for builds above 0.1 s
+REBUILD = 0.6
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One integrated mode: its beam (from 0), family, number within the family (from 1) and
+    frequency sqrt(K_ii / M_ii) on a fixed frame."""
+    beam: int
+    family: str                # "axial" or "transverse"
+    number: int
+    omega: float               # rad/s
+    index: int                 # its coordinate in the first half of the integrated state
+    slot: int                  # its place in the beam's modal vector p (axial modes first)
+
+    def describe(self) -> str:
+        return f"{self.family} mode {self.number} of beam {self.beam + 1}, omega = {self.omega:.3g} rad/s"
+
+    @property
+    def option(self) -> str:
+        """The option whose count adds this mode."""
+        return f"{self.family}_modes"
+
+
+@dataclass(frozen=True)
+class CostEstimate:
+    """A modal run's cost, estimated before it runs (``estimate``).
+
+    Attributes
+    ----------
+    steps : int
+        Accepted steps.
+    rejected_steps : int
+        Rejected steps allowed for (none where ``max_step`` sets the step).
+    rhs_evaluations : int
+        Right-hand-side evaluations: stages per attempted step, accepted and rejected, plus the
+        first; for Radau, its Newton iterations' and its Jacobians'.
+    seconds_per_rhs : float
+        Measured wall time of one right-hand side of this system, in s (for Radau, called from
+        Python as scipy calls it).
+    seconds : float
+        Estimated wall time of the run, in s: the right-hand sides, each accepted step's commit,
+        the output samples, Radau's own machinery, and the model's set-up.
+    limited_by : str
+        What sets the step: ``"stability"``, ``"accuracy"`` or ``"max_step"``.
+    stiffest : str
+        The stiffest integrated mode, e.g. ``"axial mode 40 of beam 1, omega = 6.44e+05 rad/s"``.
+    step : float
+        The typical step, in s.
+    integrator : str
+        The integrator the estimate is for.
+    stiffest_mode, limiting_mode : Mode or None
+        The stiffest integrated mode, and the mode that sets the step (the stiffest one at the
+        stability limit; the one with the largest share of the error where accuracy sets it).
+    seconds_per_step : float
+        Measured wall time of an accepted step besides its right-hand sides (its commit; for
+        Radau also scipy's work per step), in s.
+    seconds_per_sample : float
+        Measured wall time of one output sample, in s.
+    setup_seconds : float
+        Building the model (timed: the estimate builds it too) and loading the compiled driver
+        where this process has not called it yet, in s.
+    samples : int
+        Output samples.
+    took : float
+        Wall time of the estimate itself, in s.
+    """
+    steps: int
+    rejected_steps: int
+    rhs_evaluations: int
+    seconds_per_rhs: float
+    seconds: float
+    limited_by: str
+    stiffest: str
+    step: float
+    integrator: str
+    stiffest_mode: Mode | None = None
+    limiting_mode: Mode | None = None
+    seconds_per_step: float = 0.0
+    seconds_per_sample: float = 0.0
+    setup_seconds: float = 0.0
+    samples: int = 0
+    took: float = 0.0
+    details: dict = field(default_factory=dict)
+
+    @property
+    def mode(self) -> Mode | None:
+        """The mode that sets the step, else the stiffest one."""
+        return self.limiting_mode or self.stiffest_mode
+
+    def why(self) -> str:
+        """What limits the step, e.g. "the stability of RK4 at axial mode 40 of beam 1, omega = ..."."""
+        name = "Radau" if self.integrator == "radau" else self.integrator.upper()
+        if self.limited_by == "max_step":
+            return f"max_step = {self.step:g} s"
+        where = f"the {self.limited_by} of {name}"
+        if not self.mode:
+            return where
+        coupled = self.details.get("omega_max", 0.0)
+        # the step's frequency, where the system's coupling puts it above the mode's own
+        extra = f" (coupled: {coupled:.3g} rad/s)" if self.limited_by == "stability" and \
+            coupled > 1.001 * self.mode.omega else ""
+        return f"{where} at {self.mode.describe()}{extra}"
+
+    def describe(self) -> str:
+        """One line: steps, wall time and what limits them."""
+        return f"estimated {self.steps:.2g} steps, about {duration_text(self.seconds)} (limited by {self.why()})"
+
+    def as_stats(self) -> dict:
+        """The figures a result file keeps beside its measured ones."""
+        return {"estimated_wall_time": float(self.seconds), "estimated_steps": int(self.steps),
+                "estimated_rhs_evaluations": int(self.rhs_evaluations), "estimate_limited_by": self.why(),
+                "estimate_took": float(self.took)}
+
+
+def duration_text(seconds: float) -> str:
+    """A wall time as people say it: 0.4 s, 40 s, 12 min, 3.2 h, 5.1 days."""
+    if seconds < 10:
+        return f"{seconds:.2g} s"
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 3 * 86400:
+        return f"{seconds / 3600:.2g} h"
+    return f"{seconds / 86400:.2g} days"
+
+
+def integrated_modes(data, lay) -> list[Mode]:
+    """Every mode the integrator integrates (quasi-static and rigid axial modes are not), with its
+    frequency sqrt(K_ii / M_ii) from the beam's stiffness K and modal mass W11 + W22 (the records
+    ``model.build`` returns)."""
+    bd = data.beams
+    out = []
+    for b in range(bd.length.shape[0]):
+        K, M = np.diag(bd.K[b]), np.diag(bd.W_sum[b])
+        for m, k in enumerate(bd.p_index[b]):
+            if k >= lay.n_dyn:
+                continue
+            axial = m < lay.n_axial
+            out.append(Mode(b, "axial" if axial else "transverse", m + 1 if axial else m - lay.n_axial + 1,
+                            float(np.sqrt(K[m] / M[m])), int(k), m))
+    return out
+
+
+@njit(cache=True)
+def _time_kernels(ctx, t, y, out, row, n_rhs, n_commit, n_sample):
+    """n_rhs right-hand sides, n_commit commits and n_sample samples at (t, y); the caller times it."""
+    for _ in range(n_rhs):
+        rhs(t, y, ctx, out)
+    for _ in range(n_commit):
+        commit(t, y, ctx)
+    for _ in range(n_sample):
+        sample(t, y, ctx, row)
+
+
+def _timed(fn, *args) -> float:
+    t0 = time.perf_counter()
+    fn(*args)
+    return time.perf_counter() - t0
+
+
+def _measure(ctx, y, row, budget: float = 0.003) -> tuple[float, float, float, float]:
+    """(s per right-hand side, per commit, per sample; s the timing kernel's first call took), each
+    the fastest of three batches of calls that take about ``budget`` s, less the call's own
+    overhead (measured on empty batches)."""
+    out = np.empty_like(y)
+    load = _timed(_time_kernels, ctx, 0.0, y, out, row, 1, 1, 1)
+    overhead = min(_timed(_time_kernels, ctx, 0.0, y, out, row, 0, 0, 0) for _ in range(3))
+    costs = []
+    for which in range(3):
+        counts = [0, 0, 0]
+        counts[which] = 1
+        once = max(_timed(_time_kernels, ctx, 0.0, y, out, row, *counts) - overhead, 1e-7)
+        counts[which] = n = int(min(max(budget / once, 2), 1000))
+        best = min(_timed(_time_kernels, ctx, 0.0, y, out, row, *counts) for _ in range(3))
+        costs.append(max(best - overhead, 0.0) / n)
+    return costs[0], costs[1], costs[2], load
+
+
+def _python_rhs_cost(ctx, y, calls: int = 5) -> float:
+    """A right-hand side as Radau calls it: from Python, into a new array (integrators.RadauStepper)."""
+    def fun(t, state):
+        out = np.empty_like(state)
+        rhs(t, state, ctx, out)
+        return out
+    fun(0.0, y)
+    return min(_timed(fun, 0.0, y) for _ in range(calls))
+
+
+def _radau_step_cost(n: int, steps: int = 30) -> float:
+    """scipy's Radau per step on this machine, besides the right-hand sides: stepped on n / 2
+    undamped oscillators (its Newton iterations, LU factorisations and step control at this size)."""
+    from scipy.integrate import Radau
+    k = max(1, n // 2)
+    omega = np.linspace(1.0, 10.0, k)
+    calls = [0]
+
+    def fun(t, y):
+        calls[0] += 1
+        out = np.empty(2 * k)
+        out[:k] = y[k:]
+        out[k:] = -omega**2 * y[:k]
+        return out
+    y0 = np.concatenate([np.ones(k), np.zeros(k)])
+    solver = Radau(fun, 0.0, y0, t_bound=1e9, rtol=1e-7, atol=1e-9)
+    for _ in range(3):
+        solver.step()
+    calls[0] = 0
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        solver.step()
+    spent = time.perf_counter() - t0
+    y = y0.copy()
+    per_call = min(_timed(fun, 0.0, y) for _ in range(5))
+    return max(spent - calls[0] * per_call, 0.0) / steps
+
+
+def vibration(arrays, lay, modes, acc, yielding=()):
+    """How the run's vibration sits in its state: (frequencies omega (m,), displacement amplitude of
+    every integrated coordinate in every vibration (n_dyn, m), the Mode nearest each in frequency).
+
+    The vibrations are the modes of the linearised system at the start, K phi = omega^2 M phi,
+    with M the reduced mass matrix of the integrated coordinates there (``arrays.work.Mred``,
+    left by a right-hand side at the initial state) and K the beams' modal stiffness; their rigid
+    motions (omega = 0) are left out. A load that comes at once (a release, a start at speed)
+    sets each vibrating about its static deflection with amplitude |eta''_k| / omega_k^2, where
+    eta''_k is its share of the accelerations ``acc`` at the start. A vibration moves every
+    coordinate its shape holds, not only its own mode's: through the mass matrix a transverse
+    vibration also turns the frame, and the other modes of the beam with it. Where a beam's grid
+    yields (``yielding``), its dynamic axial modes also vibrate with ``YIELD_AXIAL_VELOCITY``.
+    """
+    nd = lay.n_dyn
+    Mred = np.array(arrays.work.Mred[:nd, :nd])
+    M = np.tril(Mred) + np.tril(Mred, -1).T
+    K = np.zeros((nd, nd))
+    bd = arrays.data.beams
+    for b in range(bd.length.shape[0]):
+        slots = [m for m, k in enumerate(bd.p_index[b]) if k < nd]
+        idx = bd.p_index[b][slots]
+        K[np.ix_(idx, idx)] = bd.K[b][np.ix_(slots, slots)]
+    # K phi = omega^2 M phi through M's Cholesky factor (numpy's: no scipy to import for an estimate)
+    L_inv = np.linalg.inv(np.linalg.cholesky(M))
+    w2, v = np.linalg.eigh(L_inv @ K @ L_inv.T)
+    phi = L_inv.T @ v                          # M-orthonormal
+    elastic = w2 > 1e-9 * max(w2.max(), 1e-300)
+    omega, phi = np.sqrt(w2[elastic]), phi[:, elastic]
+    eta = np.abs(phi.T @ (M @ np.where(np.isfinite(acc), acc, 0.0))) / omega**2
+    amplitude = np.abs(phi) * eta
+    # a vibration is named after the mode nearest it in frequency (its shape spreads over the frame
+    # angle and the low modes too, in a truncated basis the more so the higher it is)
+    own = np.array([md.omega for md in modes])
+    made_of = [modes[int(np.argmin(np.abs(np.log(own / w))))] for w in omega]
+    extra = [md for md in modes if md.family == "axial" and md.beam in yielding]
+    if extra:
+        columns = np.zeros((nd, len(extra)))
+        for c, md in enumerate(extra):
+            columns[md.index, c] = YIELD_AXIAL_VELOCITY / md.omega
+        omega = np.concatenate([omega, [md.omega for md in extra]])
+        amplitude = np.hstack([amplitude, columns])
+        made_of += extra
+    return omega, amplitude, made_of
+
+
+def accuracy_step(system: System, arrays, lay, modes, vibrations, opts: ModalOptions):
+    """The step at which the error norm of the run's vibrations (``vibration``) meets the tolerances,
+    and the mode named for the vibration with the largest share of it; (inf, None) when nothing
+    vibrates.
+
+    Notes
+    -----
+    A method of error power q leaves an error of about ACCURACY (h omega_k)^q times each
+    vibration's amplitude in each coordinate per step, and its controller keeps the root mean
+    square over the state of error / (atol + rtol |y|) near one. |y| is the vibration's own
+    amplitude for a modal coordinate, SWING for a free frame angle and SWING_RATE sqrt(|g| E1 / J11)
+    (or the initial rate, if larger) for its rate; the velocities' atol follows
+    ``velocity_atol``, the angles' is always the uniform atol.
+    """
+    omega, amplitude, made_of = vibrations
+    if not len(omega) or not np.any(amplitude > 0.0):
+        return math.inf, None
+    nd = lay.n_dyn
+    bd = arrays.data.beams
+    g = float(np.hypot(*system.gravity))
+    rates = system.initial_angular_velocities or (0.0,) * len(system.beams)
+    typical, typical_rate = np.zeros(nd), np.zeros(nd)
+    for b in range(len(system.beams)):
+        k = bd.theta_index[b]
+        if k >= 0:
+            typical[k] = SWING
+            typical_rate[k] = max(abs(rates[b]), SWING_RATE * math.sqrt(g * bd.E1[b] / bd.J11[b]))
+    atol_v = np.full(nd, opts.atol)
+    for md in modes:
+        if opts.velocity_atol == "mode-frequency":
+            atol_v[md.index] = opts.atol * md.omega
+    A = amplitude.sum(axis=1)
+    tol = opts.atol + opts.rtol * np.maximum(typical, A)
+    tol_v = atol_v + opts.rtol * np.maximum(typical_rate, (amplitude * omega).sum(axis=1))
+    # per vibration: sum over the coordinates of (amplitude / tolerance)^2, displacement and velocity
+    weight = ((amplitude / tol[:, None]) ** 2).sum(axis=0) + ((amplitude * omega / tol_v[:, None]) ** 2).sum(axis=0)
+    q, c = ERROR_POWER[opts.integrator], ACCURACY[opts.integrator]
+    n_state = 2 * nd
+
+    def shares(h):
+        return weight * (c * (h * omega) ** q) ** 2
+
+    lo, hi = 1e-15, 1e4                       # the squared norm grows like h^(2q): bisection on log h
+    while hi / lo > 1.0001:
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if shares(mid).sum() < n_state else (lo, mid)
+    return lo, made_of[int(np.argmax(shares(lo)))]
+
+
+def _steps_over(length: float, h: float) -> int:
+    """Steps of size h over an interval, the last one stretched by up to 1 % to land on its end
+    (``integrators._step_towards``)."""
+    return max(1, math.ceil(length / h - 1.01 - 1e-9) + 1)
+
+
+def _ramp(h: float, h0: float) -> int:
+    """Steps spent growing from the first step h0 to h (at most tenfold a step)."""
+    return 0 if h <= h0 else math.ceil(math.log(h / h0) / math.log(GROWTH) - 1e-9)
+
+
+def _driver_loaded() -> bool:
+    """Has this process called the run's compiled driver (so that simulate need not load it)?"""
+    from . import integrators
+    return bool(integrators.advance.overloads)
+
+
+def _records_loaded() -> bool:
+    from . import records
+    return bool(records._as_structs.overloads)
+
+
+def estimate(system: System, duration: float, output_interval: float, options: ModalOptions | None = None,
+             probes=(0.5,), snapshot_times=()) -> CostEstimate:
+    """Estimate what ``simulate`` with these arguments will cost, without running it.
+
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads and initial state.
+    duration : float
+        Simulated time, in s.
+    output_interval : float
+        Time between output samples, in s.
+    options : ModalOptions, optional
+        The model's options (default ``ModalOptions()``).
+    probes : tuple of float, optional
+        Probe points as fractions of the length, as ``simulate`` takes them.
+    snapshot_times : sequence of float, optional
+        The instants ``simulate`` lands on for pictures (each shortens a step).
+
+    Returns
+    -------
+    CostEstimate
+        Steps, right-hand sides, the measured cost of one, the wall time, and what limits the step.
+
+    Notes
+    -----
+    The model is built as ``simulate`` builds it, and its kernels are timed on it for some
+    hundredths of a second; nothing is integrated. The step is the tightest of the explicit
+    method's stability at the system's stiffest frequency (``STABILITY``), the tolerances' accuracy
+    (``accuracy_step``) and ``max_step``; steps are counted from the first step (``FIRST_STEP``)
+    up, over each interval between the landings (the pictures' instants and the end), as the
+    driver takes them, plus the rejected steps its controller is seen to take (``REJECTED``).
+    With ``rtol = 1`` and a ``max_step`` below the first step, that is exactly the driver's count.
+    Radau's steps come from the same accuracy model (fitted for it), its right-hand sides per step
+    from its measured behaviour (``RADAU_*``), and its cost per step from scipy's Radau stepped on
+    a linear system of the same size; the right-hand side is then timed as Radau calls it.
+    """
+    from .invariants import gauss_legendre
+    from .model import build, initial_state
+
+    began = time.perf_counter()
+    opts = options or ModalOptions()
+    probes = tuple(sorted(set((0.5,) + tuple(probes))))
+    method = opts.integrator
+    loaded = _driver_loaded()
+    if not _records_loaded():
+        # the first build of a process also loads the records' compiled constructor: paid here, on a
+        # one-beam system, so that the build timed below costs what simulate's will
+        build(System(beams=system.beams[:1], joints=(Pin(0),)), ModalOptions(axial="rigid", transverse_modes=1))
+    if method == "radau":
+        from scipy.integrate import Radau  # noqa: F401  (imported here, its import is no part of the run)
+    gauss_legendre(opts.quadrature_points)     # kept by the build: simulate's finds it computed
+    t0 = time.perf_counter()
+    ctx, arrays, lay, _ = build(system, opts, probes)
+    built = time.perf_counter() - t0
+    y = initial_state(system, lay)
+    row = np.zeros(row_width(len(system.beams), len(probes)))
+    commit(0.0, y, ctx)                        # the quasi-static axial state at rest, as simulate starts
+    per_rhs, per_commit, per_sample, load = _measure(ctx, y, row)
+    compiled = bool(_time_kernels.stats.cache_misses)
+    acc = np.empty_like(y)
+    rhs(0.0, y, ctx, acc)
+    acc = acc[lay.n_dyn:]
+
+    modes = integrated_modes(arrays.data, lay)
+    stiffest = max(modes, key=lambda md: md.omega, default=None)
+    bd = arrays.data.beams
+    yielding = {b for b in range(len(system.beams)) if bd.plastic[b]}
+    vibrations = vibration(arrays, lay, modes, acc, yielding)
+    # the system's own stiffest frequency: a beam's modes on a fixed frame, or the coupled ones where
+    # higher (the beam hinged to a tip raises its parent's axial frequencies, a free frame angle the
+    # transverse ones)
+    omega_max = max([stiffest.omega if stiffest else 0.0] + list(vibrations[0]))
+    h_accuracy, limiting = accuracy_step(system, arrays, lay, modes, vibrations, opts)
+    limits = {"accuracy": h_accuracy}
+    if method in STABILITY and omega_max > 0.0:
+        limits["stability"] = STABILITY[method] / omega_max
+    if opts.max_step > 0.0:
+        limits["max_step"] = opts.max_step
+    limited_by = min(limits, key=limits.get)
+    h = min(min(limits.values()), duration)
+    if not math.isfinite(limits[limited_by]):
+        limited_by = "accuracy"               # nothing limits the step: one step per landing
+    at = limiting if limited_by == "accuracy" else stiffest if limited_by == "stability" else None
+
+    landings = sorted({float(ts) for ts in snapshot_times if 0.0 < ts < duration} | {float(duration)})
+    starts = [0.0] + landings[:-1]
+    steps = sum(_steps_over(b - a, h) for a, b in zip(starts, landings))
+    samples = int(math.floor(duration / output_interval + 1e-9)) + 1
+    setup = REBUILD * built + (0.0 if loaded else LOAD_ALLOWANCE if compiled else LOAD_FACTOR * load)
+    details = {"limits": limits, "omega_max": omega_max, "omega_stiffest_mode": stiffest.omega if stiffest else 0.0}
+    if method == "radau":
+        n = 2 * lay.n_dyn
+        rejected = 0                           # scipy's retries are inside its steps, and its counts
+        per_rhs = _python_rhs_cost(ctx, y)
+        # the stepper calls commit and sample from Python, like the right-hand side
+        per_step = RADAU_MACHINERY * _radau_step_cost(n) + min(_timed(commit, 0.0, y, ctx) for _ in range(3))
+        per_sample = min(_timed(sample, 0.0, y, ctx, row) for _ in range(3))
+        jacobians = 1 + round(steps * RADAU_JACOBIANS_PER_STEP[bool(yielding)])
+        n_rhs = round(steps * RADAU_RHS_PER_STEP) + jacobians * (n + 1)
+        details["jacobians"] = jacobians
+    else:
+        steps += _ramp(h, min(FIRST_STEP, output_interval))
+        rejected = 0 if limited_by == "max_step" else round(steps * REJECTED[method, limited_by])
+        per_step = per_commit
+        n_rhs = (steps + rejected) * STAGES[method] + 1
+    seconds = setup + n_rhs * per_rhs + steps * per_step + samples * per_sample
+    return CostEstimate(steps=int(steps), rejected_steps=int(rejected), rhs_evaluations=int(n_rhs),
+                        seconds_per_rhs=per_rhs, seconds=seconds, limited_by=limited_by,
+                        stiffest=stiffest.describe() if stiffest else "", step=h, integrator=method,
+                        stiffest_mode=stiffest, limiting_mode=at, seconds_per_step=per_step,
+                        seconds_per_sample=per_sample, setup_seconds=setup, samples=samples,
+                        took=time.perf_counter() - began, details=details)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A cheaper set of options: the option changed, its new value, and that run's estimate."""
+    key: str
+    value: object
+    estimate: CostEstimate
+
+    def describe(self) -> str:
+        value = f'"{self.value}"' if isinstance(self.value, str) else (
+            f"[{', '.join(map(str, self.value))}]" if isinstance(self.value, tuple) else f"{self.value}")
+        return f"{self.key} = {value} (about {duration_text(self.estimate.seconds)})"
+
+
+def cheaper_choices(system: System, duration: float, output_interval: float, options: ModalOptions,
+                    probes=(0.5,), snapshot_times=(), current: CostEstimate | None = None) -> list[Choice]:
+    """What else the run could be asked to do, each estimated, cheapest first: quasi-static axial
+    modes, Radau, fewer modes of the stiffest family, the paper's grid, fewer quadrature points,
+    a larger max_step (the ones that apply and that the options allow together)."""
+    current = current or estimate(system, duration, output_interval, options, probes, snapshot_times)
+    mode = current.mode
+    defaults = ModalOptions()
+    wanted: list[tuple[str, object]] = []
+    if options.axial == "dynamic":
+        wanted.append(("axial", "quasi-static"))
+    if options.integrator != "radau":
+        wanted.append(("integrator", "radau"))
+    if mode is not None:
+        count = getattr(options, mode.option)
+        if count > defaults.axial_modes:
+            wanted.append((mode.option, defaults.axial_modes))
+    if options.plasticity == "fibre-grid" and any(b.plastic for b in system.beams) and \
+            options.grid[0] * options.grid[1] > defaults.grid[0] * defaults.grid[1]:
+        wanted.append(("grid", defaults.grid))
+    if options.stiffening == "full" and options.quadrature_points > defaults.quadrature_points:
+        wanted.append(("quadrature_points", defaults.quadrature_points))
+    if current.limited_by == "max_step":
+        wanted.append(("max_step", 0.0))
+    out = []
+    for key, value in wanted:
+        try:
+            changed = replace(options, **{key: value})
+        except ValueError:                    # OptionError: a combination the options do not allow
+            continue
+        est = estimate(system, duration, output_interval, changed, probes, snapshot_times)
+        if est.seconds < current.seconds:
+            out.append(Choice(key, value, est))
+    return sorted(out, key=lambda c: c.estimate.seconds)
+
+
+def responsible(current: CostEstimate, options: ModalOptions, choices: list[Choice]) -> tuple[str, object]:
+    """The option that makes the run cost what it does: max_step where it sets the step; the grid or
+    the quadrature points where cutting them back saves more than fewer modes would; otherwise
+    the count of the family of the mode that sets the step."""
+    if current.limited_by == "max_step":
+        return "max_step", options.max_step
+    by_key = {c.key: c for c in choices}
+    mode_key = current.mode.option if current.mode else "transverse_modes"
+    cost_keys = [k for k in ("grid", "quadrature_points") if k in by_key]
+    if cost_keys:
+        best = min(cost_keys, key=lambda k: by_key[k].estimate.seconds)
+        if mode_key not in by_key or by_key[best].estimate.seconds < by_key[mode_key].estimate.seconds:
+            return best, getattr(options, best)
+    return mode_key, getattr(options, mode_key)
