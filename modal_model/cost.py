@@ -510,7 +510,9 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     starts = [0.0] + landings[:-1]
     steps = sum(_steps_over(b - a, h) for a, b in zip(starts, landings))
     samples = int(math.floor(duration / output_interval + 1e-9)) + 1
-    setup = REBUILD * built + (0.0 if loaded else LOAD_ALLOWANCE if compiled else LOAD_FACTOR * load)
+    # Radau calls the kernels the estimate has just called, not the compiled driver
+    setup = REBUILD * built + (0.0 if loaded or method == "radau" else LOAD_ALLOWANCE if compiled
+                               else LOAD_FACTOR * load)
     details = {"limits": limits, "omega_max": omega_max, "omega_stiffest_mode": stiffest.omega if stiffest else 0.0}
     if method == "radau":
         n = 2 * lay.n_dyn
