@@ -10,7 +10,7 @@ import numpy as np
 from . import integrators, joints, pacing, stiffening, validity
 from .equations import rhs
 from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
-from .options import ModalOptions
+from .options import ModalOptions, OptionError
 from .records import (BEAM_FIELDS, HISTORY_FIELDS, LOAD_FIELDS, WORK_FIELDS, BeamData, History, LoadData,
                       ModelData, Work, allocate, kernel_records)
 from .outputs import ENERGY_COLUMNS, commit, row_width, sample
@@ -74,6 +74,8 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     plastic = [bool(bm.plastic and opts.plasticity == "fibre-grid") for bm in system.beams]
     # an elastic beam does no fibre work (n1 = 0 in its data)
     n1, n2 = opts.grid if any(plastic) else (1, 1)
+    if any(plastic) and n2 > 1 and n1 <= lay.n_transverse:
+        raise OptionError("grid", too_few_columns(n1, lay.n_transverse))
     nq = opts.gauss_points if level == stiffening.FULL else 1
     P, nl = len(probes), PROBE_LAYERS
     n_alg = lay.n_min - lay.n_dyn
@@ -163,6 +165,21 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
                      level=level, n_dyn=lay.n_dyn, n_modes=n, n_loads=len(system.loads),
                      quasi_static_passes=opts.quasi_static_iterations)
     return kernel_records(data, hist, *works), Records(data, hist, *works), lay, shapes_of
+
+
+def too_few_columns(n1: int, modes: int) -> str:
+    """Why a grid of n1 cell columns cannot carry this many transverse modes, and what to give instead.
+
+    The plastic force samples each mode's curvature at the n1 column centres: the midpoint rule of
+    sin(i pi x / l) sin(j pi x / l) is exact unless i + j is a multiple of 2 n1, which two of n modes
+    reach once n1 <= n. A yielded section's tangent stiffness then exceeds the elastic stiffness in
+    the aliased direction and the run diverges (the elasto-plastic pendulum: step collapse within
+    ms for n1 = n, a valid run for n1 = n + 1; tests/test_option_corners.py).
+    """
+    return (f"[{n1}, n2]: {n1} cell columns cannot carry {modes} transverse modes' plastic curvature (the "
+            f"column midpoints alias the products of the highest modes and a yielding section turns "
+            f"unstable); give n1 > transverse_modes ({modes + 1} or more; about 8 per mode resolve a "
+            f"plastic zone), or fewer transverse modes")
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:

@@ -1,9 +1,12 @@
 """A scene becomes the modal model's inputs: a System and ModalOptions."""
 from __future__ import annotations
 
-import modal_model as mm
+from contextlib import contextmanager
 
-from .reader import Scene
+import modal_model as mm
+from modal_model.options import OptionError
+
+from .reader import Scene, SceneError
 
 
 def modal_system(scene: Scene) -> mm.System:
@@ -34,7 +37,22 @@ def control_of(scene: Scene) -> dict | None:
     return None if control is None else {**control, "beam": scene.beam_index(control["beam"])}
 
 
+@contextmanager
+def _named_in(scene: Scene):
+    """An option the model refuses once it sees the system (say, a grid too coarse for the modes of an
+    elastic-plastic beam) is refused as the scene's own key is, naming the file."""
+    try:
+        yield
+    except OptionError as e:
+        raise SceneError(scene.path, f"modal.{e.key}", e.message) from None
+
+
 def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm.ModalResult:
+    with _named_in(scene):
+        return _run_modal(scene, progress, snapshot_times, **overrides)
+
+
+def _run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm.ModalResult:
     if scene.analysis.static:
         from modal_model.statics import solve_static
         return solve_static(modal_system(scene), modal_options(scene, **overrides),
@@ -48,8 +66,9 @@ def run_modal(scene: Scene, progress=None, snapshot_times=(), **overrides) -> mm
 def estimate_modal(scene: Scene, **overrides):
     """The cost of ``run_modal`` on a dynamic scene, estimated before it runs (modal_model.cost)."""
     from modal_model.cost import estimate
-    return estimate(modal_system(scene), scene.duration, scene.output_interval, modal_options(scene, **overrides),
-                    probes=scene.probes, snapshot_times=scene.picture_times)
+    with _named_in(scene):
+        return estimate(modal_system(scene), scene.duration, scene.output_interval, modal_options(scene, **overrides),
+                        probes=scene.probes, snapshot_times=scene.picture_times)
 
 
 def cheaper_modal(scene: Scene, current, **overrides) -> list:
