@@ -95,3 +95,38 @@ def test_steps_too_large_for_the_bending_vibration_still_swing_right():
     assert coarse.status == "ok" and coarse.validity == "valid" and np.all(np.isfinite(coarse.series["w_mid_1"]))
     peak = np.abs(fine.series["theta_1"]).max()
     assert np.abs(coarse.series["theta_1"] - fine.series["theta_1"]).max() < 0.01 * peak
+
+
+def test_forty_clamped_free_modes_converge_to_the_arc():
+    """hard/cantilever_40_modes: the static solve converges, valid; the tip within 1e-3 of the arc
+    (the n^-1.5 bound is 7.6e-4) and the midspan moment within 1 % of the applied one."""
+    import math
+    scene = load_scene("hard/cantilever_40_modes")
+    res = RUNNERS["modal"](scene)
+    assert res.status == "ok" and res.validity == "valid"
+    E, sigma_y, b, h = 2.1e11, 5e6, 0.004, 0.004
+    m_y, kappa_y = sigma_y * b * h**2 / 6, 2 * sigma_y / (E * h)
+    moment = scene.loads[0].moment
+    kappa = kappa_y / math.sqrt(3 - 2 * moment / m_y)
+    assert abs(res.series["y_tip_1"][-1] / ((1 - math.cos(kappa)) / kappa) - 1) < 1e-3
+    assert abs(abs(res.series["M_mid_1"][-1]) / moment - 1) < 0.01
+
+
+def test_forty_dynamic_axial_modes_are_estimated_then_run_valid():
+    """hard/single_axial_40_modes: the estimate names axial mode 40 and RK4's stability before the
+    run; its steps are those of that limit, 2 ms / (2.83 / omega_40), within -10 % (the controller
+    settles at |h omega| up to 2.9, where the error estimate rather than stability holds the step)
+    and +50 % (its retries); the run ends ok and valid, its energy balance closed, and the swing agrees with the FE."""
+    from comparisons.runs.run import estimated
+    scene = load_scene("hard/single_axial_40_modes")
+    estimate = estimated(scene, "modal")
+    assert estimate.mode.option == "axial_modes" and estimate.mode.number == 40
+    assert "stability" in estimate.why()
+    omega_40 = 79 * np.pi / 2 * np.sqrt(2.1e11 / 7800.0)          # fixed-free rod, l = 1 m
+    stable_steps = scene.duration * omega_40 / 2.83
+    modal, fem = RUNNERS["modal"](scene), RUNNERS["fem"](scene)
+    assert modal.status == "ok" and modal.validity == "valid"
+    assert 0.9 * stable_steps <= modal.stats["steps"] <= 1.5 * stable_steps
+    c = compare_results(scene, modal, fem)
+    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
+    assert c.row("theta_1")["max_rel"] < 0.01
