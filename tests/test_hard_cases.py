@@ -116,7 +116,9 @@ def test_forty_dynamic_axial_modes_are_estimated_then_run_valid():
     """hard/single_axial_40_modes: the estimate names axial mode 40 and RK4's stability before the
     run; its steps are those of that limit, 2 ms / (2.83 / omega_40), within -10 % (the controller
     settles at |h omega| up to 2.9, where the error estimate rather than stability holds the step)
-    and +50 % (its retries); the run ends ok and valid, its energy balance closed, and the swing agrees with the FE."""
+    and +50 % (its retries); the run ends ok and valid, its energy balance closed; and the swing and the
+    bending are those of the quasi-static axial limit (the axial modes' periods, 0.2 ms and shorter,
+    are far below the swing's and the bending's), within 1e-6 of peak."""
     from comparisons.runs.run import estimated
     scene = load_scene("hard/single_axial_40_modes")
     estimate = estimated(scene, "modal")
@@ -124,9 +126,13 @@ def test_forty_dynamic_axial_modes_are_estimated_then_run_valid():
     assert "stability" in estimate.why()
     omega_40 = 79 * np.pi / 2 * np.sqrt(2.1e11 / 7800.0)          # fixed-free rod, l = 1 m
     stable_steps = scene.duration * omega_40 / 2.83
-    modal, fem = RUNNERS["modal"](scene), RUNNERS["fem"](scene)
+    modal = RUNNERS["modal"](scene)
     assert modal.status == "ok" and modal.validity == "valid"
     assert 0.9 * stable_steps <= modal.stats["steps"] <= 1.5 * stable_steps
-    c = compare_results(scene, modal, fem)
-    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
-    assert c.row("theta_1")["max_rel"] < 0.01
+    from comparisons.metrics.series import energy_balance_residual
+    balance = energy_balance_residual(modal.t, modal.series)
+    assert balance.relative <= scene.acceptance["energy.modal_rel_residual"]
+    limit = RUNNERS["modal"](scene, axial="quasi-static")
+    for key in ("theta_1", "w_mid_1"):
+        peak = np.abs(modal.series[key]).max()
+        assert np.abs(modal.series[key] - limit.series[key]).max() < 1e-6 * peak, key
