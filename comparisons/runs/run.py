@@ -169,7 +169,9 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides, 
     finally:
         bar.close()
     if stop_asked and result.t_fail is not None and result.status.startswith("stopped at t ="):
-        result.status = f"interrupted at t = {result.t_fail:.6g} s ({signal.Signals(caught.received).name})"
+        # a static solve's t is its step fraction, not a time
+        where = "(step fraction)" if scene.analysis.static else "s"
+        result.status = f"interrupted at t = {result.t_fail:.6g} {where} ({signal.Signals(caught.received).name})"
     if model == "modal":
         options = result.metadata["options"]
     else:
