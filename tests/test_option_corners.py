@@ -53,7 +53,11 @@ MODAL_CORNERS = [
     pytest.param(SINGLE_EPP, dict(grid=(MAX_GRID, MAX_GRID)), id="grid-400x400", marks=SLOW),
     pytest.param(SINGLE_ELASTIC, dict(stiffening="full", quadrature_points=QUAD_MIN), id="quadrature-min-full"),
     pytest.param(SINGLE_ELASTIC, dict(stiffening="full", quadrature_points=QUAD_MAX), id="quadrature-max-full"),
+    # the configuration that stopped at 25.6 ms calling itself valid: its grid is now refused, and with
+    # columns enough for its modes it runs
     pytest.param(SINGLE_EPP, dict(stiffening="full", quadrature_points=QUAD_MAX, transverse_modes=30),
+                 id="quadrature-max-30-modes-scene-grid"),
+    pytest.param(SINGLE_EPP, dict(stiffening="full", quadrature_points=QUAD_MAX, transverse_modes=30, grid=(62, 10)),
                  id="quadrature-max-30-modes", marks=SLOW),
     pytest.param(SINGLE_ELASTIC, dict(integrator="dopri5"), id="dopri5"),
     pytest.param(SINGLE_ELASTIC, dict(integrator="rk4"), id="rk4"),
