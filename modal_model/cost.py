@@ -14,10 +14,16 @@ limits:
 - the scene's ``max_step``.
 
 The cost of a step is what its right-hand sides, its commit and the output samples cost on
-*this* system, measured on the built model by a handful of calls of the compiled kernels
-(``_time_kernels``), not looked up by size. Radau steps in Python (scipy): its right-hand side
-is timed as Radau calls it, through Python, and its own machinery (Newton iterations, LU
-factorisations, step control) by stepping scipy's Radau on a linear system of the same size.
+*this* system, measured on the built model, not looked up by size, and through the kernels the
+run itself calls, so that the estimate loads no compiled code the run would not load anyway (a
+kernel called from Python is loaded from numba's cache at its first call in a process, 0.04 to
+0.08 s each for the model's, measured here, besides numba's own start-up at the first). An explicit
+method is timed by the run's own driver (``integrators.begin``, ``integrators.advance``) on the
+estimate's copy of the model, at fixed steps (``_driver_costs``): a batch of accepted steps, a
+batch of rejected ones and a step with output samples due. Radau steps in Python (scipy): its
+right-hand side, commit and samples are timed as Radau calls them, through Python, and its own
+machinery (Newton iterations, LU factorisations, step control) by stepping scipy's Radau on a
+linear system of the same size.
 
 The constants were fitted on the bundled scenes and the edge cases of the option tables;
 ``benchmarks/cost_estimate.py`` prints estimate against measurement for them. The aim is a
@@ -33,7 +39,6 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from numba import njit
 
 from .equations import rhs
 from .options import ModalOptions
@@ -80,11 +85,15 @@ RADAU_JACOBIANS_PER_STEP = {False: 0.002, True: 0.2}
 # scipy's Radau per step on the modal model, against the same on a linear system of its size: more
 # Newton iterations, and the stepper's own Python per step (fitted on the paper's scenes: 2.0 to 2.3)
 RADAU_MACHINERY = 2.0
-# simulate's compiled driver is loaded from numba's cache at its first call in a process: about
-# LOAD_FACTOR times as long as the timing kernel took to load (it holds the same kernels and the
-# driver); where the timing kernel had to be compiled, that gives no measure, and LOAD_ALLOWANCE s
-LOAD_FACTOR = 2.0
-LOAD_ALLOWANCE = 0.15
+# the timing batches of the explicit driver (_driver_costs): a fixed step short enough that its error
+# is accepted at rtol = 1, atol = 1 and that the state hardly moves; the first step of the rejected
+# batch, which every attempt then shrinks (by at most 5, or 10 where the error is not finite) while
+# tolerances of REJECT_TOLERANCE reject it; and at most REJECTED_PER_CALL attempts per call, which
+# keeps the last of them above the driver's round-off limit (1e-14 s)
+TIMING_STEP = 1e-9
+REJECT_STEP = 1e-6
+REJECT_TOLERANCE = 1e-100
+REJECTED_PER_CALL = 8
 # simulate's build, against the estimate's own just before it: the second build of large arrays in a
 # process is quicker (the memory is already the process's); measured 0.4 to 0.7 for builds above 0.1 s
 REBUILD = 0.6
@@ -124,8 +133,12 @@ class CostEstimate:
         Right-hand-side evaluations: stages per attempted step, accepted and rejected, plus the
         first; for Radau, its Newton iterations' and its Jacobians'.
     seconds_per_rhs : float
-        Measured wall time of one right-hand side of this system, in s (for Radau, called from
-        Python as scipy calls it).
+        Wall time of one right-hand side of this system, in s. For the explicit methods, a rejected
+        step's wall time in the run's driver divided by the right-hand sides it takes
+        (``STAGES``): it includes the step's share of the stage combinations and of the error
+        norm. Where no step could be rejected (a state whose error estimate is exactly zero), an
+        accepted step's wall time divided by its right-hand sides, commit included. For Radau,
+        one right-hand side called from Python as scipy calls it.
     seconds : float
         Estimated wall time of the run, in s: the right-hand sides, each accepted step's commit,
         the output samples, Radau's own machinery, and the model's set-up.
@@ -141,13 +154,17 @@ class CostEstimate:
         The stiffest integrated mode, and the mode that sets the step (the stiffest one at the
         stability limit; the one with the largest share of the error where accuracy sets it).
     seconds_per_step : float
-        Measured wall time of an accepted step besides its right-hand sides (its commit; for
-        Radau also scipy's work per step), in s.
+        Wall time of an accepted step besides its right-hand sides, in s: for the explicit
+        methods, an accepted step's wall time in the driver less a rejected one's (its commit and
+        the copy of its state; 0 where no step could be rejected, see ``seconds_per_rhs``); for
+        Radau, its commit called from Python and scipy's work per step.
     seconds_per_sample : float
-        Measured wall time of one output sample, in s.
+        Measured wall time of one output sample, in s (for the explicit methods, inside the
+        driver, its dense output included).
     setup_seconds : float
-        Building the model (timed: the estimate builds it too) and loading the compiled driver
-        where this process has not called it yet, in s.
+        Building the model, in s (timed: the estimate builds it too). The estimate calls every
+        compiled kernel the run calls, so the run that follows it in the same process loads
+        none (``details["kernels_loaded"]``: what the estimate's first calls of them took).
     samples : int
         Output samples.
     took : float
@@ -231,39 +248,70 @@ def integrated_modes(data, lay) -> list[Mode]:
     return out
 
 
-@njit(cache=True)
-def _time_kernels(ctx, t, y, out, row, n_rhs, n_commit, n_sample):
-    """n_rhs right-hand sides, n_commit commits and n_sample samples at (t, y); the caller times it."""
-    for _ in range(n_rhs):
-        rhs(t, y, ctx, out)
-    for _ in range(n_commit):
-        commit(t, y, ctx)
-    for _ in range(n_sample):
-        sample(t, y, ctx, row)
-
-
 def _timed(fn, *args) -> float:
     t0 = time.perf_counter()
     fn(*args)
     return time.perf_counter() - t0
 
 
-def _measure(ctx, y, row, budget: float = 0.003) -> tuple[float, float, float, float]:
-    """(s per right-hand side, per commit, per sample; s the timing kernel's first call took), each
-    the fastest of three batches of calls that take about ``budget`` s, less the call's own
-    overhead (measured on empty batches)."""
-    out = np.empty_like(y)
-    load = _timed(_time_kernels, ctx, 0.0, y, out, row, 1, 1, 1)
-    overhead = min(_timed(_time_kernels, ctx, 0.0, y, out, row, 0, 0, 0) for _ in range(3))
-    costs = []
-    for which in range(3):
-        counts = [0, 0, 0]
-        counts[which] = 1
-        once = max(_timed(_time_kernels, ctx, 0.0, y, out, row, *counts) - overhead, 1e-7)
-        counts[which] = n = int(min(max(budget / once, 2), 1000))
-        best = min(_timed(_time_kernels, ctx, 0.0, y, out, row, *counts) for _ in range(3))
-        costs.append(max(best - overhead, 0.0) / n)
-    return costs[0], costs[1], costs[2], load
+def _driver_costs(ctx, driver, width: int, budget: float = 0.003) -> dict:
+    """What the explicit driver's steps cost on this model, timed by the run's own driver
+    (``integrators.advance``) on the estimate's copy of it: s per accepted step (its right-hand
+    sides, stage combinations, error norm and commit), per rejected step (the same without the
+    commit), per output sample (with its dense output), and the s its first call took.
+
+    ``driver`` is (method, controller, controller state, solver state, stats) after
+    ``integrators.begin``. Every batch is at fixed steps: TIMING_STEP with rtol = 1 and atol = 1,
+    which accept every step, or from REJECT_STEP down with tolerances of REJECT_TOLERANCE, which
+    reject every one; no output sample is due except in the samples' batch, one step with
+    samples in it. Each is the fastest of a few calls of about ``budget`` s, less the call's own
+    overhead (a call of no steps). The steps commit on the estimate's model, which is thrown
+    away. ``rejected`` is None where no step could be rejected (an error estimate of exactly zero).
+    """
+    from . import integrators
+    method, ctl, ctl_state, state, stats = driver
+    n = state.y.shape[0]
+    no_times, no_rows = np.empty(0), np.empty((0, width))
+    accept, reject = np.ones(n), np.full(n, REJECT_TOLERANCE)
+
+    def call(steps, h, rtol, atol, t_samples=no_times, rows=no_rows):
+        """(s, [accepted, rejected] steps taken, samples taken) of one call of at most ``steps`` steps."""
+        state.h[0] = h
+        before = stats.copy()
+        t0 = time.perf_counter()
+        _, taken = integrators.advance(ctx, method, ctl, ctl_state, state, math.inf, math.inf, t_samples, 0, rows,
+                                       rtol, atol, h, steps, stats)
+        return time.perf_counter() - t0, stats[:2] - before[:2], taken
+
+    first = call(0, TIMING_STEP, 1.0, accept)[0]     # loads the driver where this process has not called it
+    overhead = min(call(0, TIMING_STEP, 1.0, accept)[0] for _ in range(5))
+
+    def fastest(calls, *args, **kwargs):
+        runs = [call(*args, **kwargs) for _ in range(calls)]
+        return min(runs, key=lambda r: r[0])
+
+    once = max(call(1, TIMING_STEP, 1.0, accept)[0] - overhead, 1e-7)
+    calls = 3 if once < 10 * budget else 1
+    steps = int(min(max(budget / once, 1), 1000))
+    spent, taken, _ = fastest(calls, steps, TIMING_STEP, 1.0, accept)
+    accepted = max(spent - overhead, 0.0) / max(int(taken.sum()), 1)
+    attempts = int(min(max(budget / once, 1), REJECTED_PER_CALL))
+    spent, taken, _ = fastest(max(calls, int(min(10 * budget / (attempts * once), 20))), attempts, REJECT_STEP,
+                              REJECT_TOLERANCE, reject)
+    rejected = max(spent - overhead, 0.0) / int(taken[1]) if taken[0] == 0 and taken[1] > 0 else None
+    # samples due inside the next step, each at its own time: each solves its own state
+    m = int(min(max(budget / (max(rejected or accepted, 1e-7) / 4), 2), 1000))
+    rows = np.zeros((m, width))
+
+    def with_samples():
+        t = float(state.t[0])
+        return call(1, TIMING_STEP, 1.0, accept, t + TIMING_STEP * np.arange(1, m + 1) / (m + 1), rows)
+    runs = [with_samples() for _ in range(calls)]
+    kept = [r for r in runs if r[2] == m and r[1][0] == 1]
+    spent = min(r[0] for r in kept) if kept else math.nan
+    per_sample = max(spent - overhead - accepted, 0.0) / m if kept else 0.0
+    return {"accepted": accepted, "rejected": rejected, "sample": per_sample, "first_call": first,
+            "overhead": overhead}
 
 
 def _python_rhs_cost(ctx, y, calls: int = 5) -> float:
@@ -410,12 +458,6 @@ def _ramp(h: float, h0: float) -> int:
     return 0 if h <= h0 else math.ceil(math.log(h / h0) / math.log(GROWTH) - 1e-9)
 
 
-def _driver_loaded() -> bool:
-    """Has this process called the run's compiled driver (so that simulate need not load it)?"""
-    from . import integrators
-    return bool(integrators.advance.overloads)
-
-
 def _records_loaded() -> bool:
     from . import records
     return bool(records._as_structs.overloads)
@@ -448,7 +490,10 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     Notes
     -----
     The model is built as ``simulate`` builds it, and its kernels are timed on it for some
-    hundredths of a second; nothing is integrated. The step is the tightest of the explicit
+    hundredths of a second through the calls the run makes (for an explicit method, its driver,
+    for a few microseconds of simulated time; for Radau, the right-hand side, commit and samples
+    from Python), so that the estimate loads no compiled code that the run does not load too;
+    nothing is integrated on the run's own model. The step is the tightest of the explicit
     method's stability at the system's stiffest frequency (``STABILITY``), the tolerances' accuracy
     (``accuracy_step``) and ``max_step``; steps are counted from the first step (``FIRST_STEP``)
     up, over each interval between the landings (the pictures' instants and the end), as the
@@ -458,6 +503,7 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     from its measured behaviour (``RADAU_*``), and its cost per step from scipy's Radau stepped on
     a linear system of the same size; the right-hand side is then timed as Radau calls it.
     """
+    from . import integrators
     from .invariants import gauss_legendre
     from .model import build, initial_state
 
@@ -465,7 +511,6 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))
     method = opts.integrator
-    loaded = _driver_loaded()
     if not _records_loaded():
         # the first build of a process also loads the records' compiled constructor: paid here, on a
         # one-beam system, so that the build timed below costs what simulate's will
@@ -478,18 +523,26 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     built = time.perf_counter() - t0
     y = initial_state(system, lay)
     row = np.zeros(row_width(len(system.beams), len(probes)))
+    loads = time.perf_counter()
     commit(0.0, y, ctx)                        # the quasi-static axial state at rest, as simulate starts
-    per_rhs, per_commit, per_sample, load = _measure(ctx, y, row)
-    compiled = bool(_time_kernels.stats.cache_misses)
-    acc = np.empty_like(y)
-    rhs(0.0, y, ctx, acc)
+    # the accelerations at the start (and the reduced mass matrix they leave in the work record), by the
+    # call the run makes first: the driver's first slope, or a right-hand side from Python for Radau
+    if method == "radau":
+        acc = np.empty_like(y)
+        rhs(0.0, y, ctx, acc)
+    else:
+        *kit, state = integrators.explicit_integrator(method, 0.0, y, TIMING_STEP)
+        driver = (*kit, state, np.zeros(3, np.int64))
+        integrators.begin(ctx, state, driver[-1])
+        acc = state.k[0].copy()
+    loads = time.perf_counter() - loads
     acc = acc[lay.n_dyn:]
 
     modes = integrated_modes(arrays.data, lay)
     stiffest = max(modes, key=lambda md: md.omega, default=None)
     bd = arrays.data.beams
     yielding = {b for b in range(len(system.beams)) if bd.plastic[b]}
-    vibrations = vibration(arrays, lay, modes, acc, yielding)
+    vibrations = vibration(arrays, lay, modes, acc, yielding)     # before the timing moves the work record
     # the system's own stiffest frequency: a beam's modes on a fixed frame, or the coupled ones where
     # higher (the beam hinged to a tip raises its parent's axial frequencies, a free frame angle the
     # transverse ones)
@@ -510,9 +563,8 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     starts = [0.0] + landings[:-1]
     steps = sum(_steps_over(b - a, h) for a, b in zip(starts, landings))
     samples = int(math.floor(duration / output_interval + 1e-9)) + 1
-    # Radau calls the kernels the estimate has just called, not the compiled driver
-    setup = REBUILD * built + (0.0 if loaded or method == "radau" else LOAD_ALLOWANCE if compiled
-                               else LOAD_FACTOR * load)
+    # the run calls the kernels the estimate calls (and has loaded): its set-up is its build
+    setup = REBUILD * built
     details = {"limits": limits, "omega_max": omega_max, "omega_stiffest_mode": stiffest.omega if stiffest else 0.0}
     if method == "radau":
         n = 2 * lay.n_dyn
@@ -520,15 +572,26 @@ def estimate(system: System, duration: float, output_interval: float, options: M
         per_rhs = _python_rhs_cost(ctx, y)
         # the stepper calls commit and sample from Python, like the right-hand side
         per_step = RADAU_MACHINERY * _radau_step_cost(n) + min(_timed(commit, 0.0, y, ctx) for _ in range(3))
+        loads += _timed(sample, 0.0, y, ctx, row)          # its first call in the process
         per_sample = min(_timed(sample, 0.0, y, ctx, row) for _ in range(3))
         jacobians = 1 + round(steps * RADAU_JACOBIANS_PER_STEP[bool(yielding)])
         n_rhs = round(steps * RADAU_RHS_PER_STEP) + jacobians * (n + 1)
         details["jacobians"] = jacobians
     else:
+        costs = _driver_costs(ctx, driver, row.shape[0])
+        loads += costs["first_call"]
+        # a rejected step is its right-hand sides (with their share of the stage combinations and the
+        # error norm); an accepted one adds its commit. Without a rejected step to time, the accepted
+        # step's whole cost is shared among its right-hand sides.
+        attempt = costs["rejected"] if costs["rejected"] is not None else costs["accepted"]
+        per_rhs = attempt / STAGES[method]
+        per_step = max(costs["accepted"] - attempt, 0.0)
+        per_sample = costs["sample"]
+        details["driver"] = costs
         steps += _ramp(h, min(FIRST_STEP, output_interval))
         rejected = 0 if limited_by == "max_step" else round(steps * REJECTED[method, limited_by])
-        per_step = per_commit
         n_rhs = (steps + rejected) * STAGES[method] + 1
+    details["kernels_loaded"] = loads
     seconds = setup + n_rhs * per_rhs + steps * per_step + samples * per_sample
     return CostEstimate(steps=int(steps), rejected_steps=int(rejected), rhs_evaluations=int(n_rhs),
                         seconds_per_rhs=per_rhs, seconds=seconds, limited_by=limited_by,
