@@ -314,14 +314,19 @@ def _driver_costs(ctx, driver, width: int, budget: float = 0.003) -> dict:
             "overhead": overhead}
 
 
-def _python_rhs_cost(ctx, y, calls: int = 5) -> float:
-    """A right-hand side as Radau calls it: from Python, into a new array (integrators.RadauStepper)."""
+def _python_rhs_cost(ctx, y, calls: int = 5) -> tuple[float, float]:
+    """A right-hand side as Radau calls it: from Python, into a new array (integrators.RadauStepper);
+    and the s its first call with a strided state took. scipy's finite-difference Jacobian passes
+    the columns of an array, a layout the right-hand side is compiled for apart: called here once,
+    so that the run finds it loaded."""
     def fun(t, state):
         out = np.empty_like(state)
         rhs(t, state, ctx, out)
         return out
     fun(0.0, y)
-    return min(_timed(fun, 0.0, y) for _ in range(calls))
+    columns = np.tile(y[:, None], (1, 2))
+    strided = _timed(fun, 0.0, columns[:, 0])
+    return min(_timed(fun, 0.0, y) for _ in range(calls)), strided
 
 
 def _radau_step_cost(n: int, steps: int = 30) -> float:
@@ -569,7 +574,8 @@ def estimate(system: System, duration: float, output_interval: float, options: M
     if method == "radau":
         n = 2 * lay.n_dyn
         rejected = 0                           # scipy's retries are inside its steps, and its counts
-        per_rhs = _python_rhs_cost(ctx, y)
+        per_rhs, first_strided = _python_rhs_cost(ctx, y)
+        loads += first_strided
         # the stepper calls commit and sample from Python, like the right-hand side
         per_step = RADAU_MACHINERY * _radau_step_cost(n) + min(_timed(commit, 0.0, y, ctx) for _ in range(3))
         loads += _timed(sample, 0.0, y, ctx, row)          # its first call in the process
