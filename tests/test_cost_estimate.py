@@ -2,7 +2,11 @@
 count of a fixed-step run, the analytic frequencies of the modes it names as the stiffest, and the
 command line's refusal of a run estimated above its limit (exit 2, naming the option), which
 ``--force`` overrides. No assertion here is on a wall time: timings depend on the machine."""
+import json
 import math
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -158,3 +162,45 @@ def test_describe_says_steps_time_and_limit():
     assert text.startswith(f"estimated {est.steps:.2g} steps, about ")
     assert text.endswith("(limited by the stability of RK4 at axial mode 3 of beam 1, omega = 4.08e+04 rad/s)")
     assert np.isfinite(est.seconds) and est.seconds_per_rhs > 0
+
+
+LOADED = r"""
+import importlib, json, pkgutil, sys
+import modal_model as mm
+from numba.core.registry import CPUDispatcher
+sys.path.insert(0, "tests")
+from conftest import PAPER
+
+def loaded():
+    out = {}
+    for info in pkgutil.walk_packages(mm.__path__, "modal_model."):
+        for name, f in vars(importlib.import_module(info.name)).items():
+            if isinstance(f, CPUDispatcher) and f.overloads:
+                out[f"{f.py_func.__module__}.{name}"] = len(f.overloads)
+    return out
+
+system = mm.System(beams=(mm.Beam(**PAPER, yield_stress=5e6),), joints=(mm.Pin(0),))
+opts = mm.ModalOptions(integrator=sys.argv[1])
+seen = {}
+if sys.argv[2] == "estimate":
+    mm.estimate(system, 2e-3, 1e-3, opts)
+    seen["estimate"] = loaded()
+assert mm.simulate(system, 2e-3, 1e-3, opts).ok
+seen["run"] = loaded()
+print(json.dumps(seen))
+"""
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "radau"])
+def test_the_estimate_loads_only_what_the_run_loads(integrator):
+    """Each compiled kernel called from Python costs its load from numba's cache once per process: the
+    estimate calls only the kernels (and their compiled variants) that the run calls, so that the run
+    after it loads nothing, and a process that estimates and runs loads what one that only runs does."""
+    def child(what):
+        done = subprocess.run([sys.executable, "-c", LOADED, integrator, what], capture_output=True, text=True,
+                              cwd=Path(__file__).resolve().parent.parent)
+        assert done.returncode == 0, done.stderr
+        return json.loads(done.stdout.strip().splitlines()[-1])
+    both, alone = child("estimate"), child("run")
+    assert both["estimate"] == both["run"] == alone["run"]
+    assert ("modal_model.integrators.advance" in alone["run"]) == (integrator != "radau")
