@@ -35,8 +35,9 @@ CONFIGURATIONS = [
     ("transverse_modes = 40", "paper_single_elastic", 0.05, {"transverse_modes": 40}),
     ("transverse_modes = 40, quasi-static axial, DOPRI5", "paper_single_elastic", 0.02,
      {"transverse_modes": 40, "axial": "quasi-static", "integrator": "dopri5"}),
-    ("transverse_modes = 30, quadrature_points = 1000, elasto-plastic", "paper_single_epp", 0.02,
-     {"transverse_modes": 30, "quadrature_points": 1000}),
+    # the scene's grid has 20 cell columns: 30 transverse modes need more than 30 (model.too_few_columns)
+    ("transverse_modes = 30, quadrature_points = 1000, grid [40, 10], elasto-plastic", "paper_single_epp", 0.02,
+     {"transverse_modes": 30, "quadrature_points": 1000, "grid": [40, 10]}),
     ("quadrature_points = 1000, stiffening full", "paper_single_epp", 0.05,
      {"quadrature_points": 1000, "stiffening": "full"}),
     ("grid [400, 400]", "paper_single_epp", 0.05, {"grid": [400, 400]}),
