@@ -26,6 +26,9 @@ from comparisons.scenes.reader import load_scene
 for name in sys.argv[2:]:
     scene = load_scene(name)
     RUNNERS[sys.argv[1]](replace(scene, duration=2 * scene.output_interval, picture_times=()))
+if sys.argv[1] == "modal":            # Radau calls the right-hand side from Python, in two array layouts
+    scene = load_scene("paper_single_elastic")
+    RUNNERS["modal"](replace(scene, duration=2 * scene.output_interval, picture_times=()), integrator="radau")
 """
 _compiled_in = []
 

@@ -191,7 +191,7 @@ print(json.dumps(seen))
 """
 
 
-@pytest.mark.parametrize("integrator", ["rk4", "radau"])
+@pytest.mark.parametrize("integrator", ["rk4", pytest.param("radau", marks=pytest.mark.slow)])
 def test_the_estimate_loads_only_what_the_run_loads(integrator):
     """Each compiled kernel called from Python costs its load from numba's cache once per process: the
     estimate calls only the kernels (and their compiled variants) that the run calls, so that the run

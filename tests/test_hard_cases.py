@@ -1,6 +1,7 @@
 """The hard cases that are cheap enough for every test run: what each scene's comment says must hold.
 (The others run in `beamval report --hard`; Kane's beam is in test_validity.py.)"""
 import numpy as np
+import pytest
 
 from comparisons.metrics.compare import compare_results
 from comparisons.runs.run import RUNNERS
@@ -20,6 +21,7 @@ def test_every_hard_case_loads_and_says_what_must_hold():
         assert "What must hold" in path.read_text(), name
 
 
+@pytest.mark.slow          # 5 to 9 s: in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_a_looping_pendulum_tracks_its_angle_through_several_turns():
     scene, modal, fem = both("hard/single_revolutions")
     for r in (modal, fem):
@@ -75,6 +77,7 @@ def test_many_modes_on_a_fine_grid_stay_within_their_step_bound():
     assert 1e4 <= res.stats["steps"] <= 3e4, res.stats
 
 
+@pytest.mark.slow          # 5 to 9 s: in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_a_turning_hub_page_shows_the_tip_in_the_hub_frame(tmp_path):
     from comparisons.report import pipeline
     scene = load_scene("hard/kane_spin_up_4")

@@ -52,7 +52,8 @@ MODAL_CORNERS = [
     pytest.param(SINGLE_EPP, dict(grid=(2, MAX_GRID)), id="grid-2x400"),
     pytest.param(SINGLE_EPP, dict(grid=(MAX_GRID, MAX_GRID)), id="grid-400x400", marks=SLOW),
     pytest.param(SINGLE_ELASTIC, dict(stiffening="full", quadrature_points=QUAD_MIN), id="quadrature-min-full"),
-    pytest.param(SINGLE_ELASTIC, dict(stiffening="full", quadrature_points=QUAD_MAX), id="quadrature-max-full"),
+    pytest.param(SINGLE_ELASTIC, dict(stiffening="full", quadrature_points=QUAD_MAX), id="quadrature-max-full",
+                 marks=SLOW),
     # the configuration that stopped at 25.6 ms calling itself valid: its grid is now refused, and with
     # columns enough for its modes it runs
     pytest.param(SINGLE_EPP, dict(stiffening="full", quadrature_points=QUAD_MAX, transverse_modes=30),
