@@ -99,6 +99,7 @@ def test_first_order_energy_error_is_small_but_not_zero():
     assert 1e-9 * drop < drift < 1e-4 * drop
 
 
+@pytest.mark.slow          # 4 s: in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_radau_and_dopri5_agree():
     """The stiff-capable integrator is selectable and integrates the same equations."""
     system = System(beams=(Beam(**PAPER),), joints=(Pin(0),))

@@ -59,6 +59,7 @@ def test_stop_ends_the_run_at_the_violation_and_keeps_what_came_before():
     np.testing.assert_array_equal(stopped.series["w_mid_1"], flagged.series["w_mid_1"][:n])
 
 
+@pytest.mark.slow          # 4 s: in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_massive_plasticity_takes_the_fe_fibres_past_small_strains(tmp_path, capsys):
     """A hundredth of the paper's yield stress: the pendulum collapses into a plastic hinge. Both
     models say when they left their validity; the result file and the command say it too."""
