@@ -143,7 +143,10 @@ def bench_run(scene: str, model: str, repeat: int, tmp: Path) -> dict:
     for _ in range(repeat):
         elapsed, _ = wall(run, tmp, ok=(0, 1))
         with h5py.File(out, "r") as f:
-            processes.append((elapsed, float(f["stats"].attrs["wall_time"])))
+            stats = f["stats"].attrs
+            # a modal run is estimated first (modal_model.cost), and the estimate's first kernel calls pay
+            # numba's start-up the run's own wall time then no longer counts: both are the run's own
+            processes.append((elapsed, float(stats["wall_time"]) + float(stats.get("estimate_took", 0.0))))
     figures["process"] = min(p for p, _ in processes)
     figures["besides_solve"] = min(p - r for p, r in processes) + figures["kernels"]
     figures["result"] = str(out)
