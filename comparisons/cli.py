@@ -200,7 +200,8 @@ def at_least_one(text: str) -> int:
 def _study(args) -> int:
     from .studies import answer, design
     from .studies.store import Store
-    from .studies.study import run_study, write_outputs
+    from .studies.outputs import write_outputs
+    from .studies.study import run_study
 
     presets = {"modes": design.modes_preset, "fem": design.fem_preset}
     if len(args.what) == 2 and args.what[0] in presets:

@@ -1,6 +1,6 @@
 """The dependency direction: the two models import nothing of each other or of the harness, and
-the harness's modules import each other without a cycle (module-level imports, read from the source);
-and a run imports only what its model uses."""
+the harness's modules import each other without a cycle (every import statement, at module level or
+inside a function, read from the source); and a run imports only what its model uses."""
 import ast
 import subprocess
 import sys
@@ -12,14 +12,15 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def module_imports(package: str) -> dict[str, set[str]]:
-    """For every module of a package, the modules it imports at module level (absolute names)."""
+    """For every module of a package, the modules it imports anywhere in its source, inside functions
+    too (absolute names): an import deferred to a call still ties the two modules together."""
     graph = {}
     for path in (ROOT / package).rglob("*.py"):
         parts = path.relative_to(ROOT).with_suffix("").parts
         name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
         here = name if path.name == "__init__.py" else name.rpartition(".")[0]
         deps = set()
-        for node in ast.parse(path.read_text()).body:
+        for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
                 deps |= {a.name for a in node.names}
             elif isinstance(node, ast.ImportFrom):

@@ -9,7 +9,8 @@ import pytest
 from comparisons.scenes.reader import BUNDLED, parse_scene
 from comparisons.studies import design, study as study_module
 from comparisons.studies.store import Store
-from comparisons.studies.study import read_csv, run_study, write_outputs
+from comparisons.studies.outputs import write_outputs
+from comparisons.studies.study import read_csv, run_study
 
 QUANTITIES = ("w_mid_1", "M_mid_1", "eps_p_bot_1")
 

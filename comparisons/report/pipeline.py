@@ -156,7 +156,8 @@ def _accuracy_study(pages, out: Path, jobs: int, progress: bool) -> str:
         return ""
     from ..studies.design import sweep_points
     from ..studies.page import cost_chart
-    from ..studies.study import run_study, write_outputs
+    from ..studies.outputs import write_outputs
+    from ..studies.study import run_study
     try:
         study = run_study(page.scene, sweep_points(page.scene, list(ACCURACY_SWEEP)), out / "study",
                           reference_file=result_path(out / "data", page.scene, "fem"), jobs=jobs, store=None,

@@ -24,7 +24,7 @@ from ..report.figures import FE_STYLE, MODAL_STYLE, label  # noqa: E402
 from ..metrics.compare import compare_results  # noqa: E402
 from ..runs.results import read_result  # noqa: E402
 from .design import Point  # noqa: E402
-from .study import PARETO_METRIC, TARGETS, Study, _finite  # noqa: E402
+from .study import PARETO_METRIC, TARGETS, Study, finite  # noqa: E402
 
 COLOURS = {"modal": "tab:red", "fem": "black"}
 MAIN = ("w_mid", "M_mid", "eps_p_bot", "theta")
@@ -46,7 +46,7 @@ def cost_chart(study: Study, quantity: str) -> bytes:
     col = f"{quantity}.{PARETO_METRIC}"
     fig, ax = plt.subplots(figsize=(7.0, 3.2), layout="constrained")
     for model in ("modal", "fem"):
-        rows = [r for r in study.rows if r["model"] == model and _finite(r.get(col)) and r[col] > 0]
+        rows = [r for r in study.rows if r["model"] == model and finite(r.get(col)) and r[col] > 0]
         if not rows:
             continue
         ax.scatter([r["wall_s"] for r in rows], [r[col] for r in rows], s=18, color=COLOURS[model],
@@ -80,7 +80,7 @@ def factor_chart(study: Study, option: str, quantities) -> bytes | None:
     x = [position(r[option]) for r in rows]
     for q in quantities:
         y = [r.get(f"{q}.{PARETO_METRIC}") for r in rows]
-        ax.plot(x, [v if _finite(v) and v > 0 else np.nan for v in y], marker="o", ms=3, lw=1.0,
+        ax.plot(x, [v if finite(v) and v > 0 else np.nan for v in y], marker="o", ms=3, lw=1.0,
                 label=label(q, len(study.scene.beams))[0])
     ax.set(xlabel=option + (" (cells n1 x n2)" if option == "grid" else ""), ylabel=PARETO_METRIC, yscale="log",
            title=f"error against {option}")
@@ -122,7 +122,7 @@ def convergence_table(study: Study) -> str:
             changes[q].append(rows[q][PARETO_METRIC] if q in rows else math.nan)
     out_rows = []
     for q, d in changes.items():
-        orders = [""] + [f"{math.log2(a / b):.2f}" if _finite(a) and _finite(b) and a > 0 and b > 0 else ""
+        orders = [""] + [f"{math.log2(a / b):.2f}" if finite(a) and finite(b) and a > 0 and b > 0 else ""
                          for a, b in zip(d, d[1:])]
         out_rows.append([q] + [f"{e:.3g}" + (f" (order {o})" if o else "") for e, o in zip(d, orders)])
     head = ["quantity"] + [f"{p.options['elements_per_beam']} el, dt {p.options['dt']:.3g} against the level before"

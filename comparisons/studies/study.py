@@ -55,11 +55,11 @@ class Study:
         if quantity in self.unresolved:
             return None
         ok = [r for r in self.rows if (model is None or r["model"] == model)
-              and _finite(r.get(f"{quantity}.{metric}")) and r[f"{quantity}.{metric}"] <= limit]
+              and finite(r.get(f"{quantity}.{metric}")) and r[f"{quantity}.{metric}"] <= limit]
         return min(ok, key=lambda r: r["wall_s"], default=None)
 
 
-def _finite(x) -> bool:
+def finite(x) -> bool:
     return x is not None and isinstance(x, float) and math.isfinite(x)
 
 
@@ -167,8 +167,8 @@ def mark_pareto(study: Study):
         col = f"{q}.{PARETO_METRIC}"
         for r in study.rows:
             e, w = r.get(col), r["wall_s"]
-            r[f"pareto.{q}"] = _finite(e) and not any(
-                o is not r and _finite(o.get(col)) and o["wall_s"] <= w and o[col] <= e
+            r[f"pareto.{q}"] = finite(e) and not any(
+                o is not r and finite(o.get(col)) and o["wall_s"] <= w and o[col] <= e
                 and (o["wall_s"] < w or o[col] < e) for o in study.rows)
     for r in study.rows:
         r["pareto"] = any(r[f"pareto.{q}"] for q in study.quantities)
@@ -223,21 +223,3 @@ def read_csv(path) -> list[dict]:
             return text
     with Path(path).open() as f:
         return [{k: value(v) for k, v in r.items()} for r in csv.DictReader(f)]
-
-
-def write_outputs(study: Study, out_dir) -> tuple[Path, Path]:
-    """study.csv and study.html in out_dir (refused by folders.FolderError unless it is new, empty
-    or a study folder of beamval's)."""
-    from .page import page
-    out = folders.claim(out_dir, STUDY)
-    csv_path = write_csv(study, out / "study.csv")
-    figure6 = {}
-    for p, path in study.paths.items():
-        if isinstance(p, Point) and p.model == "modal" and p.overrides in ((("transverse_modes", 1),),
-                                                                          (("transverse_modes", 3),)):
-            figure6[p.overrides[0][1]] = read_result(path)
-    if figure6:
-        figure6["reference"] = read_result(study.paths["reference"])
-    html_path = out / "study.html"
-    html_path.write_text(page(study, figure6))
-    return csv_path, html_path

@@ -1,0 +1,27 @@
+"""A study's files: its table (study.csv) and its page (study.html), in a folder of its own."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..runs import folders
+from ..runs.results import read_result
+from .design import Point
+from .page import page
+from .study import STUDY, Study, write_csv
+
+
+def write_outputs(study: Study, out_dir) -> tuple[Path, Path]:
+    """study.csv and study.html in out_dir (refused by folders.FolderError unless it is new, empty
+    or a study folder of beamval's)."""
+    out = folders.claim(out_dir, STUDY)
+    csv_path = write_csv(study, out / "study.csv")
+    figure6 = {}
+    for p, path in study.paths.items():
+        if isinstance(p, Point) and p.model == "modal" and p.overrides in ((("transverse_modes", 1),),
+                                                                          (("transverse_modes", 3),)):
+            figure6[p.overrides[0][1]] = read_result(path)
+    if figure6:
+        figure6["reference"] = read_result(study.paths["reference"])
+    html_path = out / "study.html"
+    html_path.write_text(page(study, figure6))
+    return csv_path, html_path
