@@ -74,6 +74,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     plastic = [bool(bm.plastic and opts.plasticity == "fibre-grid") for bm in system.beams]
     # an elastic beam does no fibre work (n1 = 0 in its data)
     n1, n2 = opts.grid if any(plastic) else (1, 1)
+    # one layer sits on the neutral axis and carries no bending plastic strain: nothing to alias
     if any(plastic) and n2 > 1 and n1 <= lay.n_transverse:
         raise OptionError("grid", too_few_columns(n1, lay.n_transverse))
     nq = opts.gauss_points if level == stiffening.FULL else 1

@@ -99,9 +99,6 @@ FE_CORNERS = [
 ]
 
 
-OUTCOMES = {}                    # what each corner came to, for a look with -s (see the last test)
-
-
 def _short(name):
     scene = load_scene(name)
     return replace(scene, duration=DURATION, picture_times=())
@@ -141,18 +138,15 @@ def test_a_modal_corner_runs_right_or_is_flagged_or_refused(scene_name, override
         refuse_if_too_long(scene, estimate, LIMIT, force=False, **overrides)
     except OptionError as e:
         assert e.key in overrides, e                # the table's own refusal names an option asked for
-        OUTCOMES[("modal", scene_name, str(overrides))] = f"refused: {e}"
         return
     except SceneError as e:                         # refused once the model sees the system
         key = e.key.removeprefix("modal.")
         assert key in SPECS and (key in overrides or any(k in e.message for k in overrides)), e
-        OUTCOMES[("modal", scene_name, str(overrides))] = f"refused: {e}"
         return
     except EstimateTooLong as e:
         assert e.key.startswith("modal.") and "--force" in str(e), e
-        OUTCOMES[("modal", scene_name, str(overrides))] = f"refused: {e}"
         return
-    OUTCOMES[("modal", scene_name, str(overrides))] = _judge(scene, "modal", run_modal(scene, **overrides))
+    _judge(scene, "modal", run_modal(scene, **overrides))
 
 
 @pytest.mark.parametrize("scene_name, overrides", FE_CORNERS)
@@ -162,9 +156,8 @@ def test_an_fe_corner_runs_right_or_is_flagged_or_refused(scene_name, overrides)
         result = run_fem(scene, **overrides)
     except FEOptionError as e:
         assert e.key in overrides, e
-        OUTCOMES[("fem", scene_name, str(overrides))] = f"refused: {e}"
         return
-    OUTCOMES[("fem", scene_name, str(overrides))] = _judge(scene, "fem", result)
+    _judge(scene, "fem", result)
 
 
 def test_the_corners_cover_both_tables_at_their_bounds():
@@ -181,12 +174,6 @@ def test_the_corners_cover_both_tables_at_their_bounds():
     fe_asked = [dict(p.values[1]) for p in FE_CORNERS]
     for key in FE_OPTIONS_MAX:
         assert {FE_SPECS[key].minimum, FE_SPECS[key].maximum} <= {a[key] for a in fe_asked if key in a}, key
-
-
-def test_print_what_each_corner_came_to():
-    """Not a check: what each corner that ran in this session came to (pytest -s shows it)."""
-    for (model, scene, overrides), outcome in sorted(OUTCOMES.items()):
-        print(f"{model:5s} {scene:22s} {overrides:70s} {outcome[:160]}")
 
 
 def test_a_grid_too_coarse_for_the_modes_is_refused_and_one_column_more_runs_valid():
