@@ -75,6 +75,14 @@ def run_and_signal(path, model, out, after=3.0, timeout=60.0):
     return exited, proc.returncode, "".join(chunks)
 
 
+def assert_stopped_in_time(exited, code, stderr, model):
+    """Exit 143 (ended by SIGTERM) within 5 s of the signal, saying so, without a traceback."""
+    print(f"{model}: exit {exited:.2f} s after SIGTERM")
+    assert code == 143, stderr
+    assert exited < 5.0, f"{exited:.1f} s from SIGTERM to the exit"
+    assert "Traceback" not in stderr and "interrupted by SIGTERM" in stderr, stderr
+
+
 def assert_interrupted(out, duration, interval):
     partial = read_result(out)
     assert partial.status == f"interrupted at t = {partial.t_fail:.6g} s (SIGTERM)", partial.status
@@ -93,11 +101,7 @@ def test_a_signal_stops_a_modal_run_of_costly_tiny_steps_within_seconds(tmp_path
     pause (10,000 steps), came 10 to 17 s after the start."""
     path = costly_pendulum(tmp_path, 1.0, **{"grid = [20, 10]": "grid = [400, 400]\nmax_step = 1e-6"})
     out = tmp_path / "partial.modal.h5"
-    exited, code, stderr = run_and_signal(path, "modal", out)
-    print(f"modal: exit {exited:.2f} s after SIGTERM")
-    assert code == 143, stderr
-    assert exited < 5.0, f"{exited:.1f} s from SIGTERM to the exit"
-    assert "Traceback" not in stderr and "interrupted by SIGTERM" in stderr, stderr
+    assert_stopped_in_time(*run_and_signal(path, "modal", out), "modal")
     assert_interrupted(out, 1.0, 0.001)
 
 
@@ -107,11 +111,7 @@ def test_a_signal_stops_an_fe_run_of_many_elements_and_tiny_steps_within_seconds
     path = costly_pendulum(tmp_path, 0.01, **{"elements_per_beam = 40\ndt = 2.5e-5":
                                               "elements_per_beam = 2000\ndt = 1e-7"})
     out = tmp_path / "partial.fem.h5"
-    exited, code, stderr = run_and_signal(path, "fem", out)
-    print(f"fem: exit {exited:.2f} s after SIGTERM")
-    assert code == 143, stderr
-    assert exited < 5.0, f"{exited:.1f} s from SIGTERM to the exit"
-    assert "Traceback" not in stderr and "interrupted by SIGTERM" in stderr, stderr
+    assert_stopped_in_time(*run_and_signal(path, "fem", out), "fem")
     assert_interrupted(out, 0.01, 0.001)
 
 
