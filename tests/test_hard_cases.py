@@ -34,6 +34,7 @@ def test_a_looping_pendulum_tracks_its_angle_through_several_turns():
     assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
 
 
+@pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_a_five_beam_chain_runs_valid_and_the_models_agree_on_the_inner_beams():
     scene, modal, fem = both("hard/chain_5")
     assert all(r.status == "ok" and r.validity == "valid" for r in (modal, fem))

@@ -60,6 +60,7 @@ def fast_build(monkeypatch, meanwhile=lambda: None):
     monkeypatch.setattr(pipeline, "_build_into", made)
 
 
+@pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_a_static_scene_is_reported_and_the_old_report_replaced_whole(tmp_path):
     out = old_report(tmp_path)
     made = pipeline.build([STATIC], out_dir=out, jobs=1, progress=False)

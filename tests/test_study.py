@@ -93,6 +93,7 @@ def test_a_damaged_store_entry_is_computed_again(first, monkeypatch):
         assert a["w_mid_1.rms_rel"] == b["w_mid_1.rms_rel"]          # the model is deterministic
 
 
+@pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_the_points_run_on_dask_give_the_same_table(first, tmp_path):
     distributed = pytest.importorskip("distributed")
     _, points, _, st = first

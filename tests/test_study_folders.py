@@ -64,6 +64,7 @@ def test_a_folder_of_the_users_is_refused_before_any_run_and_kept(short, tmp_pat
     assert not (tmp_path / "out").exists() and not (tmp_path / "store").exists()
 
 
+@pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
 def test_a_new_folder_is_written_and_written_again_with_what_else_lies_there(short, tmp_path, copied_runs, capsys):
     path, _ = short
     out, store = tmp_path / "new" / "study", tmp_path / "store"
