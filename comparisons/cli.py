@@ -4,11 +4,18 @@ from __future__ import annotations
 import argparse
 import gc
 import math
+import os
 import signal
 import sys
 from pathlib import Path
 
-from . import registry
+# LLVM at -O1 compiles the modal kernels in 48 s where -O3 takes 61 s (a fresh cache, this
+# machine), and both compute the same bits at the same speed (no fast-math; docs/performance.md,
+# One compile, cached). Set before anything imports numba, so that the workers a command starts
+# inherit it; a user's own NUMBA_OPT wins.
+os.environ.setdefault("NUMBA_OPT", "1")
+
+from . import registry  # noqa: E402
 from .runs import results
 from .runs.folders import FolderError
 from .runs.run import MAX_ESTIMATE, RunInterrupted, default_output, estimated, refuse_if_too_long, run_scene
