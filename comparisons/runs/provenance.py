@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import sys
 
+from .. import registry
 from .results import Result, ResultError, read_result, scene_sha256
 
 FIX = "Re-run the model on this scene, or pass --force to use the files anyway"
@@ -56,15 +57,6 @@ def _same_file(a: str, b: str) -> bool:
         return os.path.abspath(a) == os.path.abspath(b)
 
 
-def check_pair(scene, modal: Result, fem: Result, force: bool = False) -> list[str]:
-    """check_against_scene for both results, and refuse one file given as both models."""
-    reasons = []
-    if _same_file(modal.path, fem.path):
-        reasons.append(f"{modal.path} is given as both the modal and the FE result")
-    reasons += mismatches(modal, scene, "modal") + mismatches(fem, scene, "fem")
-    return _settle(scene, list(dict.fromkeys(reasons)), force)      # one file as both says its reasons once
-
-
 def check_results(scene, named: dict, force: bool = False) -> list[str]:
     """check_against_scene for every result given under a name (a model's, or an imported one's),
     and refuse one file given under two names."""
@@ -78,10 +70,31 @@ def check_results(scene, named: dict, force: bool = False) -> list[str]:
     return _settle(scene, list(dict.fromkeys(reasons)), force)
 
 
-def read_pair(scene, modal_path, fem_path, force: bool = False, warn: bool = True) -> tuple[Result, Result]:
-    """Both results, read and checked against the scene; forced reasons printed as warnings."""
-    modal, fem = read_result(modal_path), read_result(fem_path)
-    for w in check_pair(scene, modal, fem, force):
+def read_pair(scene, judged_path, reference_path, force: bool = False, warn: bool = True,
+              names: tuple[str, str] | None = None) -> tuple[Result, Result]:
+    """The judged result and its reference, read and checked against the scene.
+
+    Parameters
+    ----------
+    scene : comparisons.scenes.reader.Scene
+        The scene both results must be runs of.
+    judged_path, reference_path : str or path
+        The two result files.
+    force : bool
+        Return the reasons a result does not match instead of refusing it.
+    warn : bool
+        Print the forced reasons to stderr as warnings.
+    names : (str, str), optional
+        The models the two results must hold; the registry's compared pair unless given.
+
+    Returns
+    -------
+    (Result, Result)
+        The judged result and the reference.
+    """
+    judged_name, reference_name = names or registry.compared_pair()
+    judged, reference = read_result(judged_path), read_result(reference_path)
+    for w in check_results(scene, {judged_name: judged, reference_name: reference}, force):
         if warn:
             print(f"warning: {w}", file=sys.stderr)
-    return modal, fem
+    return judged, reference
