@@ -22,7 +22,10 @@ For each scene and model, a first ``beamval run`` fills (or loads) the numba cac
   a slow spell of the machine during a long solve does not show as start-up, plus that overhead
   (kernels)
 
-then the same whole-process figure for ``beamval compare SCENE`` (both models, two worker
+the floor beneath every figure: the whole process of a bare Python, of one importing numba, numpy
+and h5py, and of one that then calls a single trivial cached kernel (numba's own start-up: its
+compiler's registries, which import ``scipy.linalg`` for BLAS, and the cache's loading), which no
+design that keeps numba can go under; then the same whole-process figure for ``beamval compare SCENE`` (both models, two worker
 processes) and for one study point, ``beamval study SCENE --sweep modal.transverse_modes=3
 --reference FE.h5 --no-store``, judged against the FE run of the scene at its own resolution
 (the default study would first run the FE reference at reference resolution and once refined,
@@ -153,6 +156,35 @@ def bench_run(scene: str, model: str, repeat: int, tmp: Path) -> dict:
     return figures
 
 
+FLOOR = {
+    "python": "pass",
+    "imports": "import numpy, numba, h5py",
+    "one cached kernel": "import numpy, numba, h5py\n"
+                         "@numba.njit(cache=True)\n"
+                         "def one_more(x):\n"
+                         "    return x + 1.0\n"
+                         "one_more(1.0)\n",
+}
+
+
+def bench_floor(repeat: int, tmp: Path) -> dict:
+    """Best whole-process wall time of each FLOOR script, its cache (absolute) filled first."""
+    floor_dir = tmp / "floor"
+    floor_dir.mkdir(exist_ok=True)
+    env = {**child_env(), "NUMBA_CACHE_DIR": str(floor_dir / "cache")}
+    figures = {}
+    for name, code in FLOOR.items():
+        script = floor_dir / f"{name.replace(' ', '_')}.py"
+        script.write_text(code)
+        times = []
+        for _ in range(repeat + 1):                 # the first fills the cache
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, str(script)], cwd=floor_dir, env=env, check=True)
+            times.append(time.perf_counter() - t0)
+        figures[name] = min(times[1:])
+    return figures
+
+
 def bench_compare(scene: str, repeat: int, tmp: Path) -> float:
     return min(wall(beamval("compare", scene, "--out", str(tmp / "compare"), "--quiet"), tmp, ok=(0, 1))[0]
                for _ in range(repeat))
@@ -179,7 +211,7 @@ def main(argv=None) -> int:
     ap.add_argument("--no-compare", action="store_true", help="only the runs")
     ap.add_argument("--json", default=str(ROOT / "results" / "bench_startup.json"))
     args = ap.parse_args(argv)
-    report = {"tree": str(ROOT), "repeat": args.repeat, "runs": [], "compare": None, "study": None}
+    report = {"tree": str(ROOT), "repeat": args.repeat, "floor": None, "runs": [], "compare": None, "study": None}
     cols = ("import", "scene_load", "kernels", "build", "solve", "write", "result_file", "process", "besides_solve")
     if os.environ.get("PYTHONDONTWRITEBYTECODE"):
         print("note: PYTHONDONTWRITEBYTECODE is set: every process compiles the package's sources anew")
@@ -187,6 +219,8 @@ def main(argv=None) -> int:
     print(f"{'scene':22s} {'model':5s} " + " ".join(f"{c:>13s}" for c in cols), flush=True)
     with tempfile.TemporaryDirectory(prefix="bench-startup-") as tmp:
         tmp = Path(tmp)
+        report["floor"] = bench_floor(args.repeat, tmp)
+        print("floor, whole process: " + ", ".join(f"{k} {v:.3f}" for k, v in report["floor"].items()), flush=True)
         fem_results = {}
         for scene in args.scenes:
             for model in args.models:
