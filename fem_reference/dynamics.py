@@ -75,9 +75,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     retried as 2, 4, ... sub-steps (up to max_step_cuts halvings). A failure that
     persists ends the run: the result keeps everything up to the last converged
     step and its status says when and why (raise_on_failure=True raises
-    SimulationError carrying that result as .result instead). probes: positions along
-    each beam (fractions of its length) for w, M and probe-fibre plastic strains; 0.5 is
-    always recorded under the MODEL.md names, others as w_at_x_i, M_at_x_i, ...
+    SimulationError carrying that result as .result instead).
 
     progress(t, t_end) is called after every block of steps (``BLOCK`` steps, or one output
     interval if longer) and, within a block, after any compiled call that ends a quarter second
@@ -90,7 +88,39 @@ def simulate(system: System, duration: float, output_interval: float, options: F
     does not raise for it). Raised at the end of the run, it changes nothing.
 
     A run that fails has a validity that says so, "invalid from t = ... s: <the reason>", unless
-    one of the stated limits (validity.py) was exceeded before, which its validity names instead."""
+    one of the stated limits (validity.py) was exceeded before, which its validity names instead.
+
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads, gravity and initial state.
+    duration : float
+        Simulated time (s), rounded to whole steps of ``options.dt``.
+    output_interval : float
+        Time between recorded samples (s), rounded to whole steps of ``options.dt``.
+    options : FEOptions, optional
+        Resolution and solver settings; ``FEOptions()`` when None.
+    progress : callable, optional
+        ``progress(t, t_end)`` with the simulated time reached and the run's end (s), as above.
+    raise_on_failure : bool, optional
+        Raise SimulationError when Newton fails for good instead of returning the partial result.
+    probes : sequence of float, optional
+        Positions along each beam, as fractions of its length, where w, M and the probe-fibre
+        plastic strains are recorded; 0.5 is always recorded under the MODEL.md names, others
+        as ``w_at_x_i``, ``M_at_x_i``, ...
+
+    Returns
+    -------
+    FEResult
+        The series at every output time, the solver's statistics, the snapshots (with
+        ``options.keep_snapshots``), the status and the validity.
+
+    Raises
+    ------
+    SimulationError
+        With ``raise_on_failure``, when a step fails after every halving; ``.result`` holds the
+        partial result.
+    """
     options = options or FEOptions()
     wall0 = time.perf_counter()
     model = Model(system, options)

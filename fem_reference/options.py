@@ -13,7 +13,15 @@ from typing import Any
 
 
 class OptionError(ValueError):
-    """An option has a value the reference does not accept; ``key`` names the option."""
+    """An option has a value the reference does not accept; ``key`` names the option.
+
+    Parameters
+    ----------
+    key : str
+        The option's name.
+    message : str
+        What is wrong with the value and what is allowed.
+    """
 
     def __init__(self, key: str, message: str):
         super().__init__(f"{key}: {message}")
@@ -107,7 +115,51 @@ def validate_option(key: str, value):
 
 @dataclass(frozen=True)
 class FEOptions:
-    """Resolution and solver settings; each field is documented in ``SPECS``."""
+    """Resolution and solver settings, validated when made; ``SPECS`` holds each one's range.
+
+    Parameters
+    ----------
+    elements_per_beam : int, optional
+        Corotational elements per beam (1 to 2000; 20 by default).
+    fibre_layers : int, optional
+        Fibres through the section height (2 to 400; 20 by default): an even count is
+        fibre_layers / 2 equal layers with a 2-point Gauss rule each, an odd count midpoint layers.
+    section_points : int, optional
+        Gauss-Lobatto sections per element, ends included (2 to 12; 3 by default).
+    dt : float, optional
+        Time step (s), in (0, 1]; 1e-4 by default. The output interval must be a whole number
+        of steps.
+    rho_inf : float, optional
+        Spectral radius at infinite frequency of the generalised-alpha scheme, in [0, 1]; 0.9
+        by default (damps the stiff axial and rotary modes a sudden release excites).
+    newton_rtol : float, optional
+        Relative Newton residual tolerance, times the heaviest nodal weight or load, in
+        (0, 1e-3]; 1e-10 by default.
+    newton_atol : float, optional
+        Absolute Newton residual tolerance (N), in [0, 1e-3]; 1e-12 by default.
+    newton_dtol : float, optional
+        Newton correction tolerance, times the longest beam length (m, rad), in (0, 1e-3];
+        1e-11 by default.
+    max_newton : int, optional
+        Newton iterations per step before the step is cut (1 to 200; 25 by default).
+    max_step_cuts : int, optional
+        Halvings of a step that does not converge before the run stops (0 to 30; 8 by default).
+    plasticity : bool, optional
+        Fibre plasticity of elastic-plastic beams; False makes every fibre elastic.
+    rotary_inertia : bool, optional
+        Add the section's rotary inertia rho I, lumped per node (a Rayleigh beam); False by
+        default (the Euler-Bernoulli model compared against has none).
+    mass : {"consistent", "lumped"}, optional
+        The corotational consistent inertia of the element's own field (the default), or
+        row-sum lumped mass in global coordinates (needs ``rotary_inertia``).
+    keep_snapshots : bool, optional
+        Keep the beam shapes at every output sample, for pictures and XDMF (True by default).
+
+    Raises
+    ------
+    OptionError
+        A value of the wrong type or out of its range, or lumped mass without rotary inertia.
+    """
     elements_per_beam: int = SPECS["elements_per_beam"].default
     fibre_layers: int = SPECS["fibre_layers"].default
     section_points: int = SPECS["section_points"].default
@@ -131,15 +183,35 @@ class FEOptions:
 
     @classmethod
     def reference_resolution(cls, **overrides) -> "FEOptions":
-        """The resolution whose w_mid, M_mid and probe plastic strains of the paper's
-        single pendulum lie within 1% of peak of a run with twice the elements and half
-        the step (tests/test_fem_refinement.py). The plain defaults (20 elements,
-        dt = 1e-4 s) are the benchmark resolution: angles and deflections are converged
-        there, the midspan moment and plastic strain only to a few percent, because the
-        high bending modes the sudden release excites carry them."""
+        """Options at the reference resolution: 40 elements per beam, dt = 1.25e-5 s.
+
+        At this resolution w_mid, M_mid and the probe plastic strains of the paper's single
+        pendulum lie within 1% of peak of a run with twice the elements and half the step
+        (tests/test_fem_refinement.py). The plain defaults (20 elements, dt = 1e-4 s) are the
+        benchmark resolution: angles and deflections are converged there, the midspan moment
+        and plastic strain only to a few percent, because the high bending modes the sudden
+        release excites carry them.
+
+        Parameters
+        ----------
+        **overrides
+            Other option values, which replace the reference resolution's and the defaults.
+
+        Returns
+        -------
+        FEOptions
+            The validated options.
+        """
         return cls(**{**dict(elements_per_beam=40, dt=1.25e-5), **overrides})
 
     def as_dict(self) -> dict:
+        """Every option by name.
+
+        Returns
+        -------
+        dict of str to int, float, bool or str
+            Each field's name and value.
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 

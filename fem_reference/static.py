@@ -21,6 +21,50 @@ from .pacing import Reports
 
 @dataclass
 class StaticResult:
+    """The equilibrium :func:`fem_reference.static_solve` reached.
+
+    Parameters
+    ----------
+    converged : bool
+        Whether every load step converged (False too when the caller stopped the solve).
+    status : str
+        "ok", or where Newton failed or the solve was stopped.
+    load_factor : float
+        The load factor lambda of the last converged step.
+    q : ndarray, shape (ndof,)
+        The generalised coordinates of that step: node positions (m) and tangent angles (rad).
+    points : list of ndarray, shape (n_nodes, 2)
+        Per beam, its node coordinates (m).
+    node_rotations : list of ndarray, shape (n_nodes,)
+        Per beam, its nodes' absolute tangent angles (rad).
+    section_x : ndarray, shape (n_el, nq)
+        Material coordinate of each section of each element (m).
+    section_moment : ndarray, shape (n_el, nq)
+        Bending moment int sigma y dA at each section (N m).
+    section_curvature : ndarray, shape (n_el, nq)
+        Curvature at each section (1/m).
+    section_axial_strain : ndarray, shape (n_el, nq)
+        Axial strain of the reference axis at each section.
+    eps_p : ndarray, shape (n_el, nq, n_fibres)
+        Plastic strain of each fibre of each section.
+    fibre_y : ndarray
+        The fibres' distances from the neutral axis (m).
+    history : dict, optional
+        Per converged step: ``load_factor`` and ``controlled`` (the controlled DOF's value, or
+        the load factor under load control).
+    model : object, optional
+        The assembled discrete model (``assembly.Model``) in its final state.
+    steps : ndarray, optional
+        With probes: the step fractions 0, 1/load_steps, ..., reached.
+    series : dict of str to ndarray, optional
+        With probes: the MODEL.md section 4 columns at those steps, and ``load_factor``.
+    validity : str, optional
+        "valid", or "invalid from t = <step fraction> ...: <why>" where Newton failed.
+    violation : dict or None, optional
+        The same as data: t (the step fraction) and reason; None when valid.
+    stopped : bool, optional
+        Whether the caller's progress callback stopped the solve.
+    """
     converged: bool
     status: str
     load_factor: float
@@ -54,12 +98,13 @@ def _control_dof(model, control):
 def static_solve(system: System, options: FEOptions = None, load_steps: int = 20,
                  load_factor: float = 1.0, control: dict = None, time: float = 0.0,
                  max_cuts: int = 10, record=None, probes=None, progress=None) -> StaticResult:
-    """control: None for load control, or dict(beam=i, end='tip'|'root',
-    component='x'|'y'|'theta', value=target) for displacement control.
-    record: optional callable(model, lam) after each converged step (for curves).
-    probes: fractions of each beam's length; if given, the result's ``series`` holds the
-    MODEL.md section 4 columns (omega zero) and the load factor at every step fraction
-    k / load_steps (a cut step is subdivided, but lands on them).
+    """Static equilibrium of the system under gravity and end loads, in Newton load steps.
+
+    Load control (no `control`) steps the load factor lambda from 0 to `load_factor` in
+    `load_steps` equal steps; displacement control instead prescribes one DOF in equal steps
+    from its initial value to a target and solves for lambda with the bordered Newton update,
+    which passes limit points of the load. The plastic history is committed after each
+    converged step.
 
     A step that does not converge is halved, at most ``max_cuts`` times; then the solve ends
     with converged False, a status saying where, and a validity "invalid from t = <the step
@@ -67,7 +112,47 @@ def static_solve(system: System, options: FEOptions = None, load_steps: int = 20
     reached after every converged step and, between them, after any Newton iteration that ends a
     quarter second or more after the last report; one that raises StopIteration stops the solve
     there (converged False, stopped True, status "stopped at t = <s> (step fraction) by the
-    caller")."""
+    caller").
+
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads and gravity; the initial angles give the starting shape.
+    options : FEOptions, optional
+        Resolution and Newton settings; ``FEOptions()`` when None.
+    load_steps : int, optional
+        Number of equal steps from the unloaded state to the full load (or target).
+    load_factor : float, optional
+        The load factor lambda reached under load control (multiplies gravity and end loads).
+    control : dict, optional
+        None for load control, or ``dict(beam=i, end='tip'|'root', component='x'|'y'|'theta',
+        value=target)`` for displacement control: the target of that end's x or y (m) or
+        absolute angle (rad).
+    time : float, optional
+        Time (s) at which the clamp rotations and the load ramps are evaluated.
+    max_cuts : int, optional
+        Step halvings allowed, in all, before the solve gives up.
+    record : callable, optional
+        ``record(model, lam)`` after each converged step, with the assembled model and the
+        load factor reached (for load-displacement curves).
+    probes : sequence of float, optional
+        Fractions of each beam's length; if given, the result's ``series`` holds the MODEL.md
+        section 4 columns (omega zero) and the load factor at every step fraction
+        k / load_steps (a cut step is subdivided, but lands on them).
+    progress : callable, optional
+        ``progress(s, 1)`` with the step fraction reached, as above.
+
+    Returns
+    -------
+    StaticResult
+        The last converged configuration, its section forces and plastic strains, the
+        history of load factors, and the status and validity.
+
+    Raises
+    ------
+    ValueError
+        When the controlled DOF is fixed by a joint.
+    """
     options = options or FEOptions()
     model = Model(system, options)
     ndof = model.ndof

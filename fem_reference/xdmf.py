@@ -75,11 +75,34 @@ def xdmf_files(result, stem, stride: int = 1) -> dict[str, bytes]:
 
 
 def write_xdmf(result, folder, stem, stride: int = 1):
-    """Writes folder/stem.xdmf (+ stem.h5): one line mesh of all beams' nodes, point data
-    'beam', cell data per element: max |eps_p| over its sections, and the plastic strain
-    of the outermost bottom and top fibres averaged over the element's sections.
-    ``stride`` keeps every stride-th snapshot (and the last). A write that fails (OSError)
-    removes both files."""
+    """Write a result's snapshots as an XDMF time series, folder/stem.xdmf and stem.h5.
+
+    One line mesh of all beams' nodes, with point data 'displacement' (m, from the first
+    snapshot) and 'beam' (its index), and cell data per element: max |eps_p| over its
+    sections, and the plastic strain of the outermost bottom and top fibres averaged over the
+    element's sections. A write that fails (OSError) removes both files.
+
+    Parameters
+    ----------
+    result : FEResult
+        A result with snapshots (``FEOptions.keep_snapshots``).
+    folder : str or path-like
+        The folder to write into, made if missing.
+    stem : str
+        The files' name without extension.
+    stride : int, optional
+        Keep every stride-th snapshot (and the last).
+
+    Returns
+    -------
+    pathlib.Path
+        The .xdmf file written.
+
+    Raises
+    ------
+    ValueError
+        When the result holds no snapshots.
+    """
     files = xdmf_files(result, stem, stride)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

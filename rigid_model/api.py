@@ -19,7 +19,7 @@ from .system import System
 class RigidResult:
     """A run's or a static solve's answer.
 
-    Attributes
+    Parameters
     ----------
     t : numpy.ndarray
         Output times (s); a static solve's step fractions 0, 1/load_steps, ..., 1.
@@ -28,7 +28,7 @@ class RigidResult:
     status : str
         "ok", or why the run ended early.
     t_fail : float or None
-        Where the run ended early.
+        Where the run ended early (s, or the step fraction of a static solve).
     validity : str
         "valid": a rigid bar has no validity limit of its own; a failed run says from when
         its answer is missing.
@@ -50,6 +50,7 @@ class RigidResult:
 
     @property
     def ok(self) -> bool:
+        """Whether the run or solve reached its end (``status == "ok"``)."""
         return self.status == "ok"
 
 
@@ -77,11 +78,13 @@ def simulate(system: System, duration: float, output_interval: float, options: R
     Parameters
     ----------
     system : System
+        The bars, joints, loads, gravity and initial state.
     duration : float
         Simulated time (s).
     output_interval : float
-        The output grid t = k output_interval, k = 0, 1, ... up to ``duration``.
+        The output grid t = k output_interval, k = 0, 1, ... up to ``duration`` (s).
     options : RigidOptions, optional
+        The integrator and its tolerances; ``RigidOptions()`` when None.
     probes : sequence of float
         x / l of the sections whose moment is reported (0.5 always).
     progress : callable, optional
@@ -92,6 +95,15 @@ def simulate(system: System, duration: float, output_interval: float, options: R
     Returns
     -------
     RigidResult
+        The MODEL.md section 4 columns on the output grid (zero deformations, the moments the
+        sections carry), the status, validity and statistics. A run the integrator cannot
+        finish ends where it failed, with status "failed at t = ... s: <why>".
+
+    Raises
+    ------
+    ValueError
+        When duration or output_interval is not finite and positive, a probe is outside
+        [0, 1], or the initial state has the wrong number of entries.
     """
     opts = options or RigidOptions()
     if not (duration > 0.0 and output_interval > 0.0 and np.isfinite(duration) and np.isfinite(output_interval)):
@@ -154,11 +166,13 @@ def solve_static(system: System, options: RigidOptions | None = None, load_steps
     Parameters
     ----------
     system : System
+        The bars, joints, loads, gravity and initial angles.
     options : RigidOptions, optional
         Recorded only: statics integrates nothing.
     load_steps : int
         Equal steps of the load factor.
     probes : sequence of float
+        x / l of the sections whose moment is reported (0.5 always).
     progress : callable, optional
         progress(s, 1) after every step s; StopIteration stops the solve there, with status
         "stopped at t = s (step fraction): stopped" and t_fail = s.

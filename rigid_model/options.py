@@ -10,7 +10,15 @@ from typing import Any
 
 
 class OptionError(ValueError):
-    """An option has a value the model does not accept; ``key`` names the option."""
+    """An option has a value the model does not accept; ``key`` names the option.
+
+    Parameters
+    ----------
+    key : str
+        The option's name.
+    message : str
+        What is wrong with the value and what is allowed.
+    """
 
     def __init__(self, key: str, message: str):
         super().__init__(f"{key}: {message}")
@@ -49,7 +57,13 @@ def validate_option(key: str, value):
 
     Returns
     -------
-    The value (a number as a float).
+    str or float
+        The value (a number as a float).
+
+    Raises
+    ------
+    OptionError
+        An unknown key, or a value it does not allow.
     """
     if key not in SPECS:
         raise OptionError(key, f"unknown option; known options are {', '.join(sorted(SPECS))}")
@@ -70,7 +84,23 @@ def validate_option(key: str, value):
 
 @dataclass(frozen=True)
 class RigidOptions:
-    """The integrator and its tolerances; every field is checked by ``validate_option``."""
+    """The integrator and its tolerances; every field is checked by ``validate_option``.
+
+    Parameters
+    ----------
+    integrator : {"DOP853", "RK45", "Radau"}, optional
+        scipy.integrate's method: explicit Runge-Kutta 8(5,3) (the default) or 5(4), or
+        implicit Radau IIA of order 5 with a finite-difference Jacobian.
+    rtol : float, optional
+        The integrator's relative error tolerance, in (0, 1]; 1e-10 by default.
+    atol : float, optional
+        The integrator's absolute error tolerance (rad, rad/s), in (0, 1]; 1e-12 by default.
+
+    Raises
+    ------
+    OptionError
+        A value of the wrong type or out of its range.
+    """
     integrator: str = SPECS["integrator"].default
     rtol: float = SPECS["rtol"].default
     atol: float = SPECS["atol"].default
@@ -80,12 +110,24 @@ class RigidOptions:
             object.__setattr__(self, f.name, validate_option(f.name, getattr(self, f.name)))
 
     def as_dict(self) -> dict:
-        """The options as plain data, for a result's metadata."""
+        """The options as plain data, for a result's metadata.
+
+        Returns
+        -------
+        dict of str to str or float
+            Each field's name and value.
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
 def documentation() -> str:
-    """A Markdown table of every option."""
+    """A Markdown table of every option.
+
+    Returns
+    -------
+    str
+        One row per option: its name, default, allowed values and meaning.
+    """
     rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
     for key, spec in SPECS.items():
         if spec.choices:

@@ -19,11 +19,13 @@ class Beam:
     ----------
     length, width, height : float
         l, b, h (m).
-    density : float
+    youngs_modulus : float, optional
+        Young's modulus of the flexible models (Pa), kept so that one description serves all
+        three models; the rigid model never reads it.
+    density : float, optional
         rho (kg/m^3); the bar's mass is rho b h l.
-    youngs_modulus, yield_stress, hardening_modulus : float, optional
-        Material data of the flexible models, kept so that one description serves all
-        three models; the rigid model never reads them.
+    yield_stress, hardening_modulus : float, optional
+        Plastic material data of the flexible models (Pa), likewise never read here.
     """
     length: float
     width: float
@@ -35,12 +37,12 @@ class Beam:
 
     @property
     def mass_per_length(self) -> float:
-        """mu = rho b h (kg/m)."""
+        """Mass per unit length mu = rho b h (kg/m)."""
         return self.density * self.width * self.height
 
     @property
     def mass(self) -> float:
-        """m = rho b h l (kg)."""
+        """Mass m = rho b h l (kg)."""
         return self.mass_per_length * self.length
 
 
@@ -87,21 +89,47 @@ class RotationHistory:
 
 @dataclass(frozen=True)
 class Pin:
-    """The bar's first end (x = 0) pinned to the ground at ``at``; its angle is free."""
+    """The bar's first end (x = 0) pinned to the ground at ``at``; its angle is free.
+
+    Parameters
+    ----------
+    beam : int
+        The bar's index in ``System.beams``.
+    at : (float, float), optional
+        The pin's global coordinates (m); the origin by default.
+    """
     beam: int
     at: tuple = (0.0, 0.0)
 
 
 @dataclass(frozen=True)
 class Hinge:
-    """The child's first end joined to the parent's tip (x = l) by a revolute joint."""
+    """The child's first end joined to the parent's tip (x = l) by a revolute joint.
+
+    Parameters
+    ----------
+    parent : int
+        Index in ``System.beams`` of the bar whose tip carries the hinge.
+    child : int
+        Index in ``System.beams`` of the bar whose first end hangs on it.
+    """
     parent: int
     child: int
 
 
 @dataclass(frozen=True)
 class Clamp:
-    """The bar's first end held at ``at``, its angle following ``rotation``."""
+    """The bar's first end held at ``at``, its angle following ``rotation``.
+
+    Parameters
+    ----------
+    beam : int
+        The bar's index in ``System.beams``.
+    at : (float, float), optional
+        The clamped end's global coordinates (m); the origin by default.
+    rotation : RotationHistory, optional
+        The bar's prescribed absolute angle; a constant 0 rad by default.
+    """
     beam: int
     at: tuple = (0.0, 0.0)
     rotation: RotationHistory = field(default_factory=RotationHistory)
@@ -111,8 +139,25 @@ class Clamp:
 class EndLoad:
     """A force (global components, N) and a moment (N m) at a bar end.
 
-    Both grow linearly from 0 to their full value over ``ramp_time`` (s); 0 applies them
-    at once. ``end`` is "tip" (x = l) or "root" (x = 0).
+    Both grow linearly from 0 to their full value over ``ramp_time``.
+
+    Parameters
+    ----------
+    beam : int
+        The loaded bar's index in ``System.beams``.
+    end : {"tip", "root"}, optional
+        The loaded end: the tip (x = l, the default) or the root (x = 0).
+    force : (float, float), optional
+        The force's global components (N); its direction stays fixed as the bar turns.
+    moment : float, optional
+        The moment about the out-of-plane axis, counter-clockwise positive (N m).
+    ramp_time : float, optional
+        The ramp's duration (s); 0 (the default) applies the load at once.
+
+    Raises
+    ------
+    ValueError
+        When ``end`` is neither "tip" nor "root".
     """
     beam: int
     end: str = "tip"
@@ -125,7 +170,18 @@ class EndLoad:
             raise ValueError(f"a load's end is 'tip' or 'root', not {self.end!r}")
 
     def factor(self, t: float) -> float:
-        """The ramp's share of the full load at time t, in [0, 1]."""
+        """The ramp's share of the full load at time t, in [0, 1].
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+
+        Returns
+        -------
+        float
+            max(t, 0) / ramp_time up to the ramp's end, 1 from then on (and always 1 without a ramp).
+        """
         if self.ramp_time <= 0.0 or t >= self.ramp_time:
             return 1.0
         return max(t, 0.0) / self.ramp_time
@@ -138,9 +194,11 @@ class System:
     Parameters
     ----------
     beams : tuple of Beam
+        The bars; joints and loads refer to them by index.
     joints : tuple of Pin, Hinge or Clamp
         Exactly one joint holds each bar's first end; hinges form open chains or trees.
-    loads : tuple of EndLoad
+    loads : tuple of EndLoad, optional
+        End forces and moments; none by default.
     gravity : (float, float)
         The acceleration of gravity, global components (m/s^2).
     initial_angles, initial_angular_velocities : tuple of float
