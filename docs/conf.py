@@ -1,0 +1,98 @@
+"""Sphinx configuration of beamval's documentation site.
+
+Build: ``sphinx-build -W -b html docs docs/_build/html`` (``-D plot_gallery=0`` leaves the gallery's
+scripts unexecuted, for a quick build). The pages are Markdown (MyST); the gallery's scripts live in
+``docs/examples/`` and sphinx-gallery writes their pages into ``docs/gallery/``. Every page opens
+offline: the theme's fonts and icons are its own static files and MathJax is served from
+``_static/mathjax`` (sphinx-mathjax-offline), so nothing is fetched from the network.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+# The gallery's runs compile nothing new at -O1 against the cache the package uses; a build never
+# writes bytecode into the tree.
+os.environ.setdefault("NUMBA_OPT", "1")
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+project = "beamval"
+author = "the beamval developers"
+copyright = "beamval developers, MIT licence"
+release = version = "0.1.0"
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "numpydoc",
+    "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",
+    "sphinx_gallery.gen_gallery",
+]
+
+source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
+root_doc = "index"
+exclude_patterns = ["_build", "examples/README.rst", "gallery/*.py", "gallery/*.ipynb", "gallery/*.zip",
+                    "gallery/*.md5", "gallery/*.codeobj.json", "gallery/*.pickle"]
+
+# --- MyST: `$...$` and `$$...$$` math, `:::` fences, anchors for `page.md#a-heading` links
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
+myst_heading_anchors = 3
+myst_dmath_double_inline = True
+
+# --- API reference: autosummary writes one page per name listed in docs/api/*.md
+autosummary_generate = True
+autosummary_imported_members = True
+autodoc_default_options = {"members": True, "show-inheritance": False}
+autodoc_typehints = "none"          # numpydoc's Parameters sections carry the types
+autodoc_member_order = "bysource"
+numpydoc_show_class_members = False  # autodoc lists the members; numpydoc's tables would repeat them
+numpydoc_class_members_toctree = False
+numpydoc_validation_checks = set()   # the docstrings are checked by their authors, not by the build
+numpydoc_xref_param_type = False
+
+# --- the gallery: docs/examples/*.py, executed at build time, pages in docs/gallery/
+sphinx_gallery_conf = {
+    "examples_dirs": "examples",
+    "gallery_dirs": "gallery",
+    "filename_pattern": r"/plot_",
+    "within_subsection_order": "FileNameSortKey",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "show_memory": False,
+    "image_scrapers": ("matplotlib",),
+    "matplotlib_animations": False,
+    "reset_modules": ("matplotlib",),
+    "abort_on_example_error": True,
+    "min_reported_time": 0,
+    "show_signature": False,
+}
+
+# --- HTML
+html_theme = "pydata_sphinx_theme"
+html_title = "beamval"
+html_static_path = ["_static"]
+html_css_files = ["beamval.css"]
+html_show_sourcelink = False
+html_copy_source = False
+html_last_updated_fmt = None
+html_theme_options = {
+    "navigation_depth": 3,
+    "show_toc_level": 2,
+    "navbar_align": "left",
+    "header_links_before_dropdown": 8,
+    "secondary_sidebar_items": ["page-toc"],
+    "footer_start": ["copyright"],
+    "footer_end": [],
+    "use_edit_page_button": False,
+    "show_version_warning_banner": False,
+    "icon_links": [],
+}
+html_sidebars = {"**": ["sidebar-nav-bs"], "index": []}
+html_context = {"default_mode": "light"}
+
+nitpicky = False
