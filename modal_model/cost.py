@@ -235,16 +235,18 @@ def integrated_modes(data, lay) -> list[Mode]:
     """Every mode the integrator integrates (quasi-static and rigid axial modes are not), with its
     frequency sqrt(K_ii / M_ii) from the beam's stiffness K and modal mass W11 + W22 (the records
     ``model.build`` returns)."""
+    from .bases import coordinate_frequencies
     bd = data.beams
     out = []
     for b in range(bd.length.shape[0]):
-        K, M = np.diag(bd.K[b]), np.diag(bd.W_sum[b])
+        # an augmented basis's shapes are not modes: the frequencies of its reduced (K, M) problem
+        omega = coordinate_frequencies(bd.K[b], bd.W_sum[b], lay.n_axial, lay.n_added > 0)
         for m, k in enumerate(bd.p_index[b]):
             if k >= lay.n_dyn:
                 continue
             axial = m < lay.n_axial
             out.append(Mode(b, "axial" if axial else "transverse", m + 1 if axial else m - lay.n_axial + 1,
-                            float(np.sqrt(K[m] / M[m])), int(k), m))
+                            float(omega[m]), int(k), m))
     return out
 
 

@@ -1,7 +1,11 @@
 """Constant matrices of one beam (MODEL.md section 2), by Gauss-Legendre quadrature.
 
-The modal vector is p = [axial modes, transverse modes]; phi1 (axial) and phi2
-(transverse) are rows over all of p with zeros in the other direction's slots.
+The modal vector is p = [axial modes, transverse modes, added transverse shapes]; phi1 (axial)
+and phi2 (transverse) are rows over all of p with zeros in the other direction's slots. The added
+shapes (static-correction and local shape functions, ``bases.py``) are piecewise polynomials: their
+quadrature is a composite Gauss rule with pieces between the local functions' knots
+(``ShapeFunctions.rule``), which integrates them to round-off where one rule on the whole beam
+converges only algebraically across their kinks (tests/test_bases.py).
 """
 from __future__ import annotations
 
@@ -10,22 +14,70 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import modes
+from . import bases, modes
 from .system import Beam
 
 
 @dataclass
 class ShapeFunctions:
-    """phi1, phi2 and their derivatives as functions of x, each returning (len(x), n)."""
+    """phi1, phi2 and their derivatives as functions of x, each returning (len(x), n).
+
+    ``n_transverse`` counts the family's modes; ``enrichment`` (``bases.Enrichment``, None for the
+    paper's basis) adds its shapes after them.
+    """
     length: float
     n_axial: int
     n_transverse: int
     axial_family: str
     transverse_family: str
+    enrichment: bases.Enrichment | None = None
+
+    @property
+    def n_extra(self) -> int:
+        return self.enrichment.n_extra if self.enrichment is not None else 0
 
     @property
     def n(self) -> int:
-        return self.n_axial + self.n_transverse
+        return self.n_axial + self.n_transverse + self.n_extra
+
+    def transverse(self, x):
+        """Value, slope and curvature of every transverse shape (modes, then added shapes) at x (m).
+
+        Parameters
+        ----------
+        x : ndarray
+            Reference coordinates, m.
+
+        Returns
+        -------
+        value, d1, d2 : ndarray
+            Each (len(x), n_transverse + n_extra), in 1, 1/m, 1/m^2.
+        """
+        t = modes.transverse(self.transverse_family, x, self.length, self.n_transverse)
+        if self.enrichment is None:
+            return t
+        e = self.enrichment.extra(x, self.length)
+        return tuple(np.hstack([a, b]) for a, b in zip(t, e))
+
+    def rule(self, points: int):
+        """Nodes (m) and weights (m) of the beam's quadrature for a count ``points`` of the modes.
+
+        Parameters
+        ----------
+        points : int
+            Gauss points that integrate the modes' products on the whole beam.
+
+        Returns
+        -------
+        x, w : ndarray
+            The Gauss-Legendre rule on [0, l] for the paper's basis; with local functions, a composite
+            rule between their knots (``bases.points_per_piece`` on each piece), so that the count
+            grows with their number.
+        """
+        if self.enrichment is None or not self.enrichment.local:
+            return gauss_on_beam(self.length, points)
+        b = self.enrichment.breakpoints
+        return bases.composite_rule(b * self.length, bases.points_per_piece(points, len(b) - 1))
 
     def __call__(self, x):
         x = np.atleast_1d(np.asarray(x, float))
@@ -35,21 +87,43 @@ class ShapeFunctions:
         if self.n_axial:
             a = modes.axial(self.axial_family, x, self.length, self.n_axial)
             phi1[:, :self.n_axial], dphi1[:, :self.n_axial], ddphi1[:, :self.n_axial] = a
-        t = modes.transverse(self.transverse_family, x, self.length, self.n_transverse)
+        t = self.transverse(x)
         phi2[:, self.n_axial:], dphi2[:, self.n_axial:], ddphi2[:, self.n_axial:] = t
         return phi1, dphi1, phi2, dphi2, ddphi2
 
     def foreshortening(self, x, points: int = 48):
         """H(x) = int_0^x phi2'^T phi2' dxi for every x, shape (len(x), n, n)."""
         x = np.atleast_1d(np.asarray(x, float))
+        if self.enrichment is not None and self.enrichment.local:
+            return self._piecewise_foreshortening(x, points)
         g, w = gauss_legendre(points)
         xi = 0.5 * (g[None, :] + 1.0) * x[:, None]                 # (len(x), points)
         wx = 0.5 * w[None, :] * x[:, None]
         # phi2' is zero in the axial modes' slots: only the transverse block of H is summed
-        d2 = modes.transverse(self.transverse_family, xi.ravel(), self.length, self.n_transverse)[1]
-        d2 = d2.reshape(len(x), points, self.n_transverse)
+        nt = self.n - self.n_axial
+        d2 = self.transverse(xi.ravel())[1].reshape(len(x), points, nt)
         h = np.zeros((len(x), self.n, self.n))
         h[:, self.n_axial:, self.n_axial:] = np.einsum("ag,agi,agj->aij", wx, d2, d2)
+        return h
+
+    def _piecewise_foreshortening(self, x, points):
+        """H(x) with local functions: the whole pieces below x by the composite rule, summed, plus the
+        part of x's own piece up to x by ``points_per_piece`` Gauss points."""
+        b = self.enrichment.breakpoints * self.length
+        q = bases.points_per_piece(points, len(b) - 1)
+        nt = self.n - self.n_axial
+        xs, ws = bases.composite_rule(b, q)
+        d = self.transverse(xs)[1].reshape(len(b) - 1, q, nt)
+        piece = np.einsum("pg,pgi,pgj->pij", ws.reshape(len(b) - 1, q), d, d)
+        below = np.concatenate([np.zeros((1, nt, nt)), np.cumsum(piece, axis=0)])    # H at each breakpoint
+        k = np.clip(np.searchsorted(b, x, side="right") - 1, 0, len(b) - 2)
+        g, w = gauss_legendre(q)
+        half = 0.5 * (x - b[k])
+        xi = b[k][:, None] + half[:, None] * (g[None, :] + 1.0)
+        d2 = self.transverse(xi.ravel())[1].reshape(len(x), q, nt)
+        h = np.zeros((len(x), self.n, self.n))
+        h[:, self.n_axial:, self.n_axial:] = below[k] + np.einsum("ag,agi,agj->aij", half[:, None] * w[None, :],
+                                                                   d2, d2)
         return h
 
 
@@ -96,7 +170,7 @@ def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48,
     as ``points`` if not given; ModalOptions.foreshortening_points).
     """
     l, mu = beam.length, beam.mass_per_length
-    x, w = gauss_on_beam(l, points)
+    x, w = shapes.rule(points)
     phi1, dphi1, phi2, dphi2, ddphi2 = shapes(x)
     wm = w * mu
     ES, EI = beam.youngs_modulus * beam.area, beam.youngs_modulus * beam.second_moment

@@ -7,9 +7,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import integrators, joints, pacing, stiffening, validity
+from . import bases, integrators, joints, pacing, stiffening, validity
 from .entry import commit, contiguous_rhs, sample
-from .invariants import ShapeFunctions, beam_invariants, gauss_on_beam
+from .invariants import ShapeFunctions, beam_invariants
 from .options import ModalOptions, OptionError
 from .outputs import ENERGY_COLUMNS, row_width
 from .records import (BEAM_FIELDS, HISTORY_FIELDS, LOAD_FIELDS, WORK_FIELDS, BeamData, History, LoadData,
@@ -33,12 +33,42 @@ class Layout:
     theta_index: np.ndarray
     p_index: np.ndarray
     n_axial: int
-    n_transverse: int
+    n_transverse: int           # the modes and the shapes added beside them
+    n_added: int = 0            # of which added (static-correction and local shapes)
 
 
-def _layout(system: System, opts: ModalOptions, order) -> Layout:
+def basis_of(system: System, opts: ModalOptions) -> bases.Enrichment | None:
+    """The shapes the options add beside every beam's transverse modes (None: the paper's basis).
+
+    Parameters
+    ----------
+    system : System
+        The scene's beams, joints and loads, which say which static shapes apply.
+    opts : ModalOptions
+        ``static_correction``, ``local_functions``, the family and the mode count.
+
+    Returns
+    -------
+    bases.Enrichment or None
+        The same for every beam (one record layout), on a unit beam.
+    """
+    static = bases.static_loads(system, opts.transverse_family) if opts.static_correction else ()
+    return bases.enrichment(opts.transverse_family, opts.transverse_modes, static, opts.local_functions)
+
+
+def basis_metadata(opts: ModalOptions, extra: bases.Enrichment | None) -> dict:
+    """The basis of every beam as a result's metadata: its modes, its added shapes, its size."""
+    if extra is None:
+        return {"transverse_modes": opts.transverse_modes, "static_shapes": [], "local_functions": 0,
+                "transverse_shapes": opts.transverse_modes, "size": opts.n_axial + opts.transverse_modes}
+    return {"transverse_modes": opts.transverse_modes, "static_shapes": list(extra.kept_static),
+            "local_functions": extra.kept_local, "transverse_shapes": opts.transverse_modes + extra.n_extra,
+            "size": opts.n_axial + opts.transverse_modes + extra.n_extra}
+
+
+def _layout(system: System, opts: ModalOptions, order, extra=None) -> Layout:
     nb = len(system.beams)
-    na, nt = opts.n_axial, opts.transverse_modes
+    na, nt = opts.n_axial, opts.transverse_modes + (extra.n_extra if extra is not None else 0)
     n = na + nt
     theta_index = -np.ones(nb, np.int64)
     p_index = np.zeros((nb, n), np.int64)
@@ -59,7 +89,7 @@ def _layout(system: System, opts: ModalOptions, order) -> Layout:
             for m in range(na):
                 p_index[b, m] = k
                 k += 1
-    return Layout(n_dyn, k, theta_index, p_index, na, nt)
+    return Layout(n_dyn, k, theta_index, p_index, na, nt, nt - opts.transverse_modes)
 
 
 def build(system: System, opts: ModalOptions, probes=(0.5,)):
@@ -68,7 +98,8 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     beam's shape functions."""
     nb = len(system.beams)
     order = system.order()
-    lay = _layout(system, opts, order)
+    extra = basis_of(system, opts)
+    lay = _layout(system, opts, order, extra)
     n = lay.n_axial + lay.n_transverse
     level = LEVELS[opts.stiffening]
     plastic = [bool(bm.plastic and opts.plasticity == "fibre-grid") for bm in system.beams]
@@ -78,6 +109,10 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     if any(plastic) and n2 > 1 and n1 <= lay.n_transverse:
         raise OptionError("grid", too_few_columns(n1, lay.n_transverse))
     nq = opts.gauss_points if level == stiffening.FULL else 1
+    # the full kinematics' rule: with local functions a composite one, of as many nodes on every beam
+    xq_unit = (ShapeFunctions(1.0, lay.n_axial, opts.transverse_modes, opts.axial_family, opts.transverse_family,
+                              extra).rule(nq)[0] if level == stiffening.FULL else np.zeros(1))
+    nq = len(xq_unit)
     P, nl = len(probes), PROBE_LAYERS
     n_alg = lay.n_min - lay.n_dyn
     sizes = dict(beams=nb, modes=n, coords=lay.n_min, quad=nq, columns=n1, layers=n2, probes=P,
@@ -87,7 +122,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     shapes_of = []
     for b, bm in enumerate(system.beams):
         l = bm.length
-        sh = ShapeFunctions(l, lay.n_axial, lay.n_transverse, opts.axial_family, opts.transverse_family)
+        sh = ShapeFunctions(l, lay.n_axial, opts.transverse_modes, opts.axial_family, opts.transverse_family, extra)
         shapes_of.append(sh)
         inv = beam_invariants(bm, sh, opts.gauss_points, opts.foreshortening_points)
         bd.length[b], bd.m[b], bd.E1[b], bd.J11[b] = l, inv.m, inv.E1, inv.J11
@@ -106,7 +141,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
         bd.phi2_root[b], bd.phi2_tip[b] = phi2
         bd.dphi2_root[b], bd.dphi2_tip[b] = dphi2
         if level == stiffening.FULL:
-            x, w = gauss_on_beam(l, nq)
+            x, w = sh.rule(opts.gauss_points)
             bd.xq[b], bd.wq_mu[b] = x, w * bm.mass_per_length
             bd.phi1q[b], _, bd.phi2q[b], _, _ = sh(x)
             bd.Hq[b] = sh.foreshortening(x, opts.foreshortening_points)
@@ -184,13 +219,15 @@ def too_few_columns(n1: int, modes: int) -> str:
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
-    """atol for every component of y = [dynamic coordinates, their rates] (see the velocity_atol option)."""
+    """atol for every component of y = [dynamic coordinates, their rates] (see the velocity_atol option);
+    an augmented basis's coordinates take the frequencies of its reduced (K, M) eigenproblem
+    (``bases.coordinate_frequencies``)."""
     atol = np.full(2 * lay.n_dyn, opts.atol)
     if opts.velocity_atol == "mode-frequency":
         bd = data.beams
+        augmented = lay.n_added > 0
         for b in range(bd.length.shape[0]):
-            modal_mass = np.diag(bd.W_sum[b])
-            omega = np.sqrt(np.diag(bd.K[b]) / modal_mass)
+            omega = bases.coordinate_frequencies(bd.K[b], bd.W_sum[b], lay.n_axial, augmented)
             for m, k in enumerate(bd.p_index[b]):
                 if k < lay.n_dyn:
                     atol[lay.n_dyn + k] = opts.atol * omega[m]
@@ -434,6 +471,7 @@ def simulate(system: System, duration: float, output_interval: float, options: M
         violation=violation,
         metadata={"model": "modal", "options": opts.as_dict(), "probes": list(probes), "validity": validity_text,
                   "coordinates": {"dynamic": lay.n_dyn, "total": lay.n_min},
+                  "basis": basis_metadata(opts, shapes_of[0].enrichment),
                   "E_grav datum": "global origin", "E_numerical": "not tracked (0): explicit Runge-Kutta has no designed dissipation; "
                                                    "RK4 damps unresolved axial vibration, ~1e-12 J in the paper's runs"})
     if snaps["t"]:

@@ -11,6 +11,8 @@ A model assembles only the submodels its options ask for:
 - ``axial = "dynamic"`` integrates the axial modes; ``"quasi-static"`` solves them from
   the axial equilibrium at every evaluation (no stiff axial frequencies to integrate);
   ``"rigid"`` drops them.
+- ``static_correction = true`` and ``local_functions = N`` add transverse shapes beside the
+  modes (``bases.py``, docs/bases.md); both off is the paper's basis.
 """
 from __future__ import annotations
 
@@ -45,6 +47,7 @@ class OptionSpec:
 # grid outgrows any use: refused rather than run into round-off or memory
 MAX_MODES = 40
 MAX_GRID = 400
+MAX_LOCAL = 40
 
 SPECS: dict[str, OptionSpec] = {
     "plasticity": OptionSpec(
@@ -58,6 +61,15 @@ SPECS: dict[str, OptionSpec] = {
     "axial_modes": OptionSpec(3, "number of axial modes (ignored when axial = rigid)", kind=int, minimum=1,
                               maximum=MAX_MODES),
     "transverse_modes": OptionSpec(3, "number of transverse modes", kind=int, minimum=1, maximum=MAX_MODES),
+    "static_correction": OptionSpec(
+        False, "add, per beam, the frame's static deflection under a unit end load of each kind the scene "
+        "applies (tip moment; tip force, which a hinge passes too; the root moment of a clamp on a "
+        "simply-supported frame), mass-orthonormalised against the modes (docs/bases.md)", kind=bool),
+    "local_functions": OptionSpec(
+        0, "add, per beam, this many shape functions of local curvature (hat functions of curvature on as "
+        "many equal intervals, integrated to the frame's boundary conditions), orthonormalised against the "
+        "modes and the static shapes; the quadrature is refined with them (docs/bases.md)", kind=int,
+        minimum=0, maximum=MAX_LOCAL),
     "axial_family": OptionSpec("fixed-free", "axial mode family", modes.AXIAL_FAMILIES),
     "transverse_family": OptionSpec(
         "simply-supported", "transverse mode family (cantilever for a beam clamped to its frame)",
@@ -103,6 +115,8 @@ class ModalOptions:
     axial: str = SPECS["axial"].default
     axial_modes: int = SPECS["axial_modes"].default
     transverse_modes: int = SPECS["transverse_modes"].default
+    static_correction: bool = SPECS["static_correction"].default
+    local_functions: int = SPECS["local_functions"].default
     axial_family: str = SPECS["axial_family"].default
     transverse_family: str = SPECS["transverse_family"].default
     integrator: str = SPECS["integrator"].default
@@ -172,6 +186,10 @@ def validate_option(key: str, value):
         if min(value) < 1 or max(value) > MAX_GRID:
             raise OptionError(key, f"{list(value)} must have 1 <= n1, n2 <= {MAX_GRID}")
         return tuple(value)
+    if spec.kind is bool:
+        if not isinstance(value, bool):
+            raise OptionError(key, f"{value!r} must be true or false")
+        return value
     if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
     if isinstance(value, bool) or not isinstance(value, spec.kind) or not math.isfinite(value):
@@ -191,10 +209,11 @@ def documentation() -> str:
     rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
     for key, spec in SPECS.items():
         allowed = " / ".join(spec.choices) if spec.choices else (
-            f"[n1, n2], each in 1..{MAX_GRID}" if key == "grid" else
+            f"[n1, n2], each in 1..{MAX_GRID}" if key == "grid" else "true / false" if spec.kind is bool else
             f"{'integer' if spec.kind is int else 'number'}"
             + (f" {'>' if spec.exclusive_minimum else '>='} {spec.minimum:g}" if spec.minimum is not None else "")
             + (f", <= {spec.maximum:g}" if spec.maximum is not None else ""))
-        default = list(spec.default) if isinstance(spec.default, tuple) else spec.default
+        default = list(spec.default) if isinstance(spec.default, tuple) else str(spec.default).lower() \
+            if isinstance(spec.default, bool) else spec.default
         rows.append(f"| `{key}` | `{default}` | {allowed} | {spec.doc} |")
     return "\n".join(rows)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import pacing
 from .equations import reduced_system
-from .model import ModalResult, build, column_names, initial_state
+from .model import ModalResult, basis_metadata, build, column_names, initial_state
 from .options import ModalOptions
 from .entry import commit, sample
 from .outputs import row_width
@@ -32,7 +32,7 @@ class _Equilibrium:
     """Q_red at zero velocity as a function of the minimal coordinates and the load factor."""
 
     def __init__(self, system, opts, probes):
-        self.ctx, self.records, self.lay, _ = build(system, opts, probes)
+        self.ctx, self.records, self.lay, self.shapes_of = build(system, opts, probes)
         data = self.records.data
         self.gravity0 = data.gravity.copy()
         self.force0 = data.loads.force.copy()
@@ -222,4 +222,5 @@ def solve_static(system: System, options: ModalOptions | None = None, load_steps
         stats={"wall_time": wall, "steps": len(fractions) - 1, "newton_iterations": iterations},
         status=status, t_fail=None if status == "ok" else s_done, validity=validity, violation=violation,
         metadata={"analysis": "static", "abscissa": "load_factor" if control is None else "control_fraction",
-                  "probes": list(probes), "options": opts.as_dict(), "coordinates": int(eq.N), "validity": validity})
+                  "probes": list(probes), "options": opts.as_dict(), "coordinates": int(eq.N), "validity": validity,
+                  "basis": basis_metadata(opts, eq.shapes_of[0].enrichment)})
