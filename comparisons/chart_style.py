@@ -19,7 +19,24 @@ BEAM_NAMES = {1: "inner beam", 2: "outer beam"}
 
 
 def label(column: str, n_beams: int) -> tuple[str, str]:
-    """('midspan moment, inner beam', 'N m') for 'M_mid_1'."""
+    """A column's quantity and unit in words: ('midspan moment, inner beam', 'N m') for 'M_mid_1'.
+
+    Parameters
+    ----------
+    column : str
+        A series column named as in MODEL.md section 4, ending in its beam's index from 1
+        (``M_mid_1``, ``w_at_0.25_2``, ...).
+    n_beams : int
+        The number of beams of the scene: with one, the beam is not named; with two, they are
+        the inner and the outer beam; with more, beam i.
+
+    Returns
+    -------
+    name : str
+        The quantity in words, with the beam when the scene has several.
+    unit : str
+        Its unit ("-" for a strain; empty for a quantity not known).
+    """
     quantity, _, index = column.rpartition("_")
     name, unit = LABELS.get(quantity, (quantity, ""))
     if quantity not in LABELS and "_at_" in quantity:          # a probe: w_at_0.25 -> deflection at 0.25 l

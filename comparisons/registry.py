@@ -25,9 +25,18 @@ DEFAULT_COMPARED = "modal"       # what ``beamval compare`` judges unless given 
 
 
 class OptionProblem(ValueError):
-    """An option value a model does not accept: ``key`` names the option (without its section),
-    ``message`` says what is allowed. Raised by a model's adapter (``models.protocol``); the
-    harness names the scene's file and section with it."""
+    """An option value a model does not accept, with what is allowed.
+
+    Raised by a model's adapter (``models.protocol``); the harness names the scene's file and
+    section with it.
+
+    Parameters
+    ----------
+    key : str
+        The option's name, without its section.
+    message : str
+        What is wrong with the value and what is allowed.
+    """
 
     def __init__(self, key: str, message: str):
         super().__init__(f"{key}: {message}")
@@ -35,7 +44,13 @@ class OptionProblem(ValueError):
 
 
 class UnknownModel(KeyError):
-    """A model name that no installed package declares."""
+    """A model name that no installed package declares.
+
+    Parameters
+    ----------
+    name : str
+        The name asked for; the message lists the installed models.
+    """
 
     def __init__(self, name: str):
         super().__init__(name)
@@ -58,19 +73,54 @@ def _declared() -> dict:
 
 
 def is_model(name: str) -> bool:
-    """Whether some installed package (the suite among them) declares a model of this name."""
+    """Whether some installed package (the suite among them) declares a model of this name.
+
+    Parameters
+    ----------
+    name : str
+        A model's name, as scene files and the command line give it.
+
+    Returns
+    -------
+    bool
+        True when the name is the suite's own or an entry point of the ``beamval.models`` group.
+    """
     return name in OWN or name in _declared()
 
 
 def names() -> tuple[str, ...]:
-    """The installed models' names: the suite's own first, then the others sorted."""
+    """The installed models' names: the suite's own first, then the others sorted.
+
+    Returns
+    -------
+    tuple of str
+        Every model's name.
+    """
     own = list(OWN)
     return tuple(own + sorted(set(_declared()) - set(own)))
 
 
 @lru_cache(maxsize=None)
 def get(name: str):
-    """The model declared as ``name`` (its adapter imported now); UnknownModel if none is."""
+    """The model declared as ``name``, its adapter imported now (once per name).
+
+    Parameters
+    ----------
+    name : str
+        A model's name.
+
+    Returns
+    -------
+    Model
+        The adapter's model object (``comparisons.models.protocol.Model``).
+
+    Raises
+    ------
+    UnknownModel
+        When no installed package declares the name.
+    TypeError
+        When the entry point gives a model of another name.
+    """
     value = OWN.get(name) or _declared().get(name)
     if value is None:
         raise UnknownModel(name)
@@ -85,10 +135,29 @@ BESIDE = ("rigid",)              # shown beside the compared pair on every page:
 
 
 def title(name: str) -> str:
-    """How pages name a model ("FE reference"); an imported result goes by its own name."""
+    """How pages name a model ("FE reference"); an imported result goes by its own name.
+
+    Parameters
+    ----------
+    name : str
+        A model's name, or the name an imported result was given.
+
+    Returns
+    -------
+    str
+        The model's title, or `name` itself when no model has it.
+    """
     return get(name).title if is_model(name) else name
 
 
 def compared_pair() -> tuple[str, str]:
-    """(judged, reference): the models a scene's page and ``compare`` put side by side by default."""
+    """The models a scene's page and ``compare`` put side by side by default.
+
+    Returns
+    -------
+    judged : str
+        The name of the model judged (``DEFAULT_COMPARED``).
+    reference : str
+        The name of its reference (``DEFAULT_REFERENCE``).
+    """
     return DEFAULT_COMPARED, DEFAULT_REFERENCE

@@ -29,7 +29,13 @@ from numpydoc.docscrape import get_doc_object
 from numpydoc.validate import validate
 
 # The packages (or modules) whose public surface passes; a new module joins the list when it does.
-PUBLIC = ["fem_reference", "rigid_model"]
+PUBLIC = ["fem_reference", "rigid_model",
+          "comparisons.chart_style", "comparisons.html_pages", "comparisons.registry",
+          "comparisons.metrics.energy", "comparisons.metrics.errors", "comparisons.metrics.events",
+          "comparisons.metrics.grids", "comparisons.metrics.oscillation", "comparisons.metrics.tables",
+          "comparisons.models.systems", "comparisons.report.beam_pictures",
+          "comparisons.runs.feasibility", "comparisons.runs.files", "comparisons.runs.snapshots",
+          "comparisons.scenes.catalogue", "comparisons.scenes.histories"]
 
 # The checks a docstring must pass, and why. The others numpydoc offers are style or editorial
 # choices left to the writer: an extended summary, See Also, Examples (ES01, SA01, EX01), the
@@ -73,26 +79,38 @@ def _modules(entry):
                 yield importlib.import_module(info.name)
 
 
+def _documented(obj):
+    """The object whose docstring documents `obj`, or None when `obj` is neither function nor class.
+
+    A decorated function (``functools.lru_cache``, ``functools.wraps``) is judged by the function
+    it wraps, so that numpydoc sees a function (and checks its Returns); a numba dispatcher by
+    its Python function.
+    """
+    if _is_kernel(obj):
+        return obj.py_func
+    if inspect.isclass(obj):
+        return obj
+    unwrapped = inspect.unwrap(obj) if callable(obj) else obj
+    return unwrapped if inspect.isfunction(unwrapped) else None
+
+
 def _declared(entry):
     """(qualified name, object) for the public functions and classes of `entry`, methods not included."""
     root = importlib.import_module(entry)
     if hasattr(root, "__all__"):
         for name in root.__all__:
-            obj = getattr(root, name)
-            if _is_kernel(obj):
-                yield f"{entry}.{name}", obj.py_func
-            elif inspect.isfunction(obj) or inspect.isclass(obj):
-                yield f"{entry}.{name}", obj
+            if (documented := _documented(getattr(root, name))) is not None:
+                yield f"{entry}.{name}", documented
         return
     for module in _modules(entry):
-        names = getattr(module, "__all__", None) or [n for n in vars(module) if not n.startswith("_")]
+        exported = getattr(module, "__all__", None)
+        names = exported or [n for n in vars(module) if not n.startswith("_")]
         for name in names:
             obj = getattr(module, name)
-            if _is_kernel(obj) and name in getattr(module, "__all__", ()):
-                yield f"{module.__name__}.{name}", obj.py_func
-            elif (inspect.isfunction(obj) or inspect.isclass(obj)) and (
-                    obj.__module__ == module.__name__ or name in getattr(module, "__all__", ())):
-                yield f"{module.__name__}.{name}", obj
+            if exported is None and (_is_kernel(obj) or getattr(obj, "__module__", None) != module.__name__):
+                continue              # a kernel, or a name imported from elsewhere
+            if (documented := _documented(obj)) is not None:
+                yield f"{module.__name__}.{name}", documented
 
 
 def _methods(cls):
@@ -101,9 +119,11 @@ def _methods(cls):
         if name.startswith("_"):
             continue
         if isinstance(member, (classmethod, staticmethod)):
-            yield name, member.__func__
-        elif inspect.isfunction(member) or isinstance(member, property):
+            yield name, inspect.unwrap(member.__func__)
+        elif isinstance(member, property):
             yield name, member
+        elif (documented := _documented(member)) is not None:
+            yield name, documented
 
 
 def public_objects(entry):

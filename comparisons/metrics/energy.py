@@ -13,7 +13,7 @@ ENERGY_PARTS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
 class EnergyBalance:
     """The drift of a run's total energy.
 
-    Attributes
+    Parameters
     ----------
     residual : float
         max_t |E_total(t) - E_total(0)| (J).

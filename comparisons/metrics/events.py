@@ -62,7 +62,7 @@ def fastest_growth_time(t, x) -> float:
 
 
 def angular_acceleration(t, omega) -> np.ndarray:
-    """d omega / dt, without smoothing.
+    """The angular acceleration d omega / dt, without smoothing.
 
     Parameters
     ----------
@@ -82,8 +82,7 @@ def angular_acceleration(t, omega) -> np.ndarray:
 
 def fastest_change_times(t, alpha, count: int = 2, min_separation: float = 0.1,
                          smoothing_s: float = 0.01) -> np.ndarray:
-    """The times of the `count` largest local maxima of |d alpha / dt|, at least
-    `min_separation` s apart.
+    """The times of the `count` largest local maxima of |d alpha / dt|, `min_separation` s apart.
 
     alpha is an angular acceleration, itself a derivative of the recorded omega, so d alpha / dt
     is a second derivative of the output: the beams' bending vibration (tens of Hz, real

@@ -16,7 +16,7 @@ UNIFORM_GRID_TOLERANCE = 1e-6
 
 
 def as_series(t, x, what: str) -> tuple[np.ndarray, np.ndarray]:
-    """t and x as float arrays of one length.
+    """Times and values as float arrays of one length.
 
     Parameters
     ----------

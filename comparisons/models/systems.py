@@ -8,14 +8,46 @@ from __future__ import annotations
 
 
 def control_of(scene) -> dict | None:
-    """The scene's displacement control with the beam as its index, or None (load control)."""
+    """The scene's displacement control with the beam as its index, or None (load control).
+
+    Parameters
+    ----------
+    scene : Scene
+        A static scene.
+
+    Returns
+    -------
+    dict or None
+        The ``[analysis]`` control table (end, component, value) with ``beam`` turned from the
+        beam's name into its index in ``scene.beams``; None under load control.
+    """
     control = scene.analysis.control
     return None if control is None else {**control, "beam": scene.beam_index(control["beam"])}
 
 
 def system_of(scene, lib, beam, rotation, sequence=tuple):
-    """``lib.System`` of the scene: ``beam(spec)`` makes a library beam of a scene beam,
-    ``rotation(table)`` a clamp's prescribed rotation of its scene table."""
+    """The scene's system in a model library's own description, ``lib.System``.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene: beams, joints, loads, gravity, initial angles and rates.
+    lib : module
+        The library that describes the system: it has ``Pin``, ``Hinge``, ``Clamp``,
+        ``EndLoad`` and ``System``, each taking the same fields.
+    beam : callable
+        ``beam(spec)`` makes the library's beam of a scene beam (``BeamSpec``).
+    rotation : callable
+        ``rotation(table)`` makes a clamp's prescribed rotation of its scene table.
+    sequence : type, optional
+        The sequence type the library keeps beams, joints, loads and initial values in.
+
+    Returns
+    -------
+    object
+        ``lib.System`` with the beams in the scene's order, joints and loads referring to them
+        by index.
+    """
     index = {b.name: i for i, b in enumerate(scene.beams)}
     joints = []
     for j in scene.joints:

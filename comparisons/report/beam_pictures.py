@@ -11,6 +11,22 @@ JUDGED, REFERENCE = compared_pair()      # the model judged, and its reference
 
 
 def shapes_at(result, scene, k: int) -> list:
+    """Every beam of a result's snapshot `k`, as the pictures draw it.
+
+    Parameters
+    ----------
+    result : Result
+        A result with snapshots (``comparisons.runs.snapshots`` layout).
+    scene : Scene
+        The scene it simulates: the beams' names and section sizes.
+    k : int
+        The snapshot's index in ``result.snapshots["t"]``.
+
+    Returns
+    -------
+    list of pictures.BeamShape
+        One per beam, in the scene's order, coloured by the largest |eps_p| of each section.
+    """
     s = result.snapshots
     return [pictures.BeamShape(x_ref=s["x_ref"][b], position=s["position"][b][k], colour=s["eps_p"][b][k],
                                width=beam.width, height=beam.height, label=beam.name)
@@ -18,7 +34,21 @@ def shapes_at(result, scene, k: int) -> list:
 
 
 def pictures_of(cmp) -> list[tuple[bytes, str]]:
-    """(png, caption) per picture instant and model, FE first."""
+    """The beam pictures of a comparison: one per picture instant and model, the reference first.
+
+    Every picture has the same deformation magnification and colour scale, so that the models
+    can be compared by eye.
+
+    Parameters
+    ----------
+    cmp : ComparedResults
+        The comparison, with its scene and both results; a result without snapshots is left out.
+
+    Returns
+    -------
+    list of (bytes, str)
+        (PNG image, caption) in order of time; empty when neither result holds snapshots.
+    """
     scene = cmp.scene
     runs = [(m, r) for m, r in ((REFERENCE, cmp.reference), (JUDGED, cmp.judged)) if r.snapshots is not None]
     if not runs:

@@ -23,12 +23,28 @@ def memory_hdf5(name: str) -> h5py.File:
     name : str
         What the file is for (the target's file name); a unique suffix is added, as HDF5
         refuses to create a second file of a name that is open.
+
+    Returns
+    -------
+    h5py.File
+        The file, open for writing; nothing reaches the disk.
     """
     return h5py.File(f"{name}.{secrets.token_hex(6)}", "w", driver="core", backing_store=False)
 
 
 def hdf5_image(f: h5py.File) -> bytes:
-    """The bytes of the whole file ``f`` as it stands, as HDF5 would write it on closing."""
+    """The bytes of the whole file ``f`` as it stands, as HDF5 would write it on closing.
+
+    Parameters
+    ----------
+    f : h5py.File
+        An open file, usually one of ``memory_hdf5``; it is flushed first.
+
+    Returns
+    -------
+    bytes
+        The file's image, ready for ``write_atomic``.
+    """
     f.flush()
     return f.id.get_file_image()
 
@@ -79,7 +95,21 @@ def write_atomic(path, data: bytes) -> Path:
 
 
 def why_not_written(e: OSError, folder) -> str:
-    """The reason a write failed and its fix, for a message: "(No space left on device); free space in F"."""
+    """The reason a write failed and its fix, for a message: "(No space left on device); free space in F".
+
+    Parameters
+    ----------
+    e : OSError
+        The failed write's error.
+    folder : path-like
+        The folder written to, named in the fix.
+
+    Returns
+    -------
+    str
+        The system's reason in parentheses, then what to do: free space (a full disk or
+        quota), make the folder writable (no permission, read-only), or check the disk.
+    """
     reason = e.strerror or str(e)
     if e.errno in (errno.ENOSPC, errno.EDQUOT):
         return f"({reason}); free space in {folder}"

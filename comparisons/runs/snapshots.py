@@ -9,6 +9,15 @@ from __future__ import annotations
 
 
 def write(group, snaps: dict) -> None:
+    """Write a snapshot set into an HDF5 group: ``t``, then one group ``beam_<i>`` per beam.
+
+    Parameters
+    ----------
+    group : h5py.Group
+        An empty group of the result file.
+    snaps : dict
+        The snapshot set, in the module's layout.
+    """
     group.attrs["eps_p"] = "largest |plastic strain| of the section's fibres at each station"
     group.create_dataset("t", data=snaps["t"])
     for b, (x, p, e) in enumerate(zip(snaps["x_ref"], snaps["position"], snaps["eps_p"]), start=1):
@@ -19,6 +28,18 @@ def write(group, snaps: dict) -> None:
 
 
 def read(group) -> dict:
+    """Read a snapshot set that `write` wrote.
+
+    Parameters
+    ----------
+    group : h5py.Group
+        The group holding it.
+
+    Returns
+    -------
+    dict
+        ``t`` (k,) and, per beam, ``x_ref`` (n,), ``position`` (k, n, 2) and ``eps_p`` (k, n).
+    """
     n = len([k for k in group if k.startswith("beam_")])
     beams = [group[f"beam_{b}"] for b in range(1, n + 1)]
     return {"t": group["t"][()], "x_ref": [g["x_ref"][()] for g in beams],

@@ -9,12 +9,24 @@ PAPER_SCENES = ("paper_single_elastic", "paper_single_epp", "paper_double_elasti
 
 
 def bundled_scenes() -> dict[str, Path]:
-    """The scenes that ship with the package, by name (the file name without .toml)."""
+    """The scenes that ship with the package, by name (the file name without .toml).
+
+    Returns
+    -------
+    dict of str to Path
+        Each bundled scene's name and file, in the order of their names.
+    """
     return {p.stem: p for p in sorted(BUNDLED.glob("*.toml"))}
 
 
 def hard_scenes() -> dict[str, Path]:
-    """The hard cases that ship with the package, by name ("hard/<file name without .toml>")."""
+    """The hard cases that ship with the package, by name ("hard/<file name without .toml>").
+
+    Returns
+    -------
+    dict of str to Path
+        Each hard case's name and file, in the order of their names.
+    """
     return {f"hard/{p.stem}": p for p in sorted((BUNDLED / "hard").glob("*.toml"))}
 
 

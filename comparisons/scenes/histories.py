@@ -5,7 +5,22 @@ import math
 
 
 def rotation_history(spec: dict):
-    """theta(t) -> (theta, theta', theta'') for a clamp's `rotation` table (docs/scenes.md)."""
+    """The prescribed angle of a clamp's `rotation` table (docs/scenes.md) as a function of time.
+
+    Parameters
+    ----------
+    spec : dict
+        The checked table: ``kind`` ("constant", the default; "spin-up" with ``omega`` (rad/s)
+        and ``ramp_time`` (s); or "harmonic" with ``amplitude`` (rad) and ``frequency`` (Hz)),
+        and ``theta0``, the angle at t = 0 (rad, 0 by default).
+
+    Returns
+    -------
+    callable
+        ``theta(t) -> (theta, theta', theta'')``: the angle (rad), its rate (rad/s) and its
+        acceleration (rad/s^2) at time t (s). A spin-up's rate rises smoothly from 0 to omega
+        over ramp_time, then stays constant.
+    """
     kind = spec.get("kind", "constant")
     theta0 = spec.get("theta0", 0.0)
     if kind == "spin-up":
