@@ -37,7 +37,7 @@ class FolderError(ValueError):
 class Kind:
     """A kind of folder beamval makes.
 
-    Attributes
+    Parameters
     ----------
     name : str
         ``report``, ``study`` or ``store``: the marker is ``.beamval-<name>``.
@@ -45,9 +45,9 @@ class Kind:
         What the folder holds, in messages.
     option : str
         The command-line option that names the folder, for the fix in a refusal.
-    replaces : bool
+    replaces : bool, optional
         Writing it replaces the whole folder: its marker lists what it made, and nothing else may be there.
-    adopt : str
+    adopt : str, optional
         A regular expression: an unmarked folder whose every entry (see `contents`) matches it is
         taken as an earlier beamval's. Empty: no unmarked folder is.
     """
@@ -60,12 +60,29 @@ class Kind:
 
     @property
     def marker(self) -> str:
+        """The marker's file name, ``.beamval-<name>``."""
         return f".beamval-{self.name}"
 
 
 def contents(folder: Path) -> list[str]:
-    """Every file, link and empty folder below ``folder``, as sorted ``/``-separated relative paths
-    (an empty folder's with a trailing ``/``)."""
+    """Every file, link and empty folder below ``folder``, as relative paths.
+
+    Parameters
+    ----------
+    folder : Path
+        An existing folder.
+
+    Returns
+    -------
+    list of str
+        Sorted ``/``-separated paths relative to ``folder``; an empty folder's ends in ``/``,
+        a link to a folder is listed and not followed.
+
+    Raises
+    ------
+    FolderError
+        When a folder below cannot be read (it might hold files of the user's).
+    """
     def unreadable(e: OSError):
         raise FolderError(f"{e.filename}: cannot be read ({e.strerror}), so beamval cannot tell whether it "
                           f"holds files of yours; make it readable, or choose another folder")
@@ -79,7 +96,21 @@ def contents(folder: Path) -> list[str]:
 
 
 def read_marker(folder: Path, kind: Kind) -> dict | None:
-    """The folder's marker of ``kind``; None if it has none or it is not one."""
+    """The folder's marker of ``kind``; None if it has none or it is not one.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder.
+    kind : Kind
+        The kind of folder whose marker is looked for.
+
+    Returns
+    -------
+    dict or None
+        The marker's JSON record (format, format_version, made_by, made_at, and a replacing
+        kind's files); None when the file is missing, unreadable, or not that kind's marker.
+    """
     try:
         record = json.loads((folder / kind.marker).read_text())
     except (OSError, ValueError):
@@ -101,6 +132,12 @@ def check(folder, kind: Kind) -> Path:
     -------
     Path
         ``folder``, unchanged on disk.
+
+    Raises
+    ------
+    FolderError
+        When ``folder`` is a file, or holds files beamval did not make for ``kind``: the message
+        names the folder, up to ``SHOWN`` of the files, and the fix.
     """
     folder = Path(folder)
     if not folder.is_dir():
@@ -137,7 +174,25 @@ def check(folder, kind: Kind) -> Path:
 
 
 def mark(folder, kind: Kind) -> Path:
-    """Make the folder if need be and write its marker; a replacing kind's lists what the folder holds."""
+    """Make the folder if need be and write its marker; a replacing kind's lists what the folder holds.
+
+    Parameters
+    ----------
+    folder : path-like
+        The folder.
+    kind : Kind
+        What beamval writes there.
+
+    Returns
+    -------
+    Path
+        ``folder``.
+
+    Raises
+    ------
+    FolderError
+        When the folder or its marker cannot be written.
+    """
     folder = Path(folder)
     record = {"format": f"beamval-{kind.name}", "format_version": FORMAT_VERSION,
               "made_by": f"beamval {suite_version()}", "made_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
@@ -152,7 +207,25 @@ def mark(folder, kind: Kind) -> Path:
 
 
 def claim(folder, kind: Kind) -> Path:
-    """`check`, then mark the folder if it has no marker: from then on it is beamval's."""
+    """`check`, then mark the folder if it has no marker: from then on it is beamval's.
+
+    Parameters
+    ----------
+    folder : path-like
+        The folder the output goes to.
+    kind : Kind
+        What beamval will write there.
+
+    Returns
+    -------
+    Path
+        ``folder``, now holding its marker.
+
+    Raises
+    ------
+    FolderError
+        When beamval may not write there (`check`), or cannot.
+    """
     folder = check(folder, kind)
     if read_marker(folder, kind) is None:
         mark(folder, kind)

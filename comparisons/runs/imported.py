@@ -24,7 +24,18 @@ GRID_TOLERANCE = 1e-9          # of the output interval: a sample this close is 
 
 
 def importable_columns(scene) -> tuple[str, ...]:
-    """Every column some installed model declares for the scene: the names an import may use."""
+    """Every column some installed model declares for the scene: the names an import may use.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene the import is a result of.
+
+    Returns
+    -------
+    tuple of str
+        The column names, each once, in the order the models declare them (``t`` not among them).
+    """
     seen = {}
     for model in registry.names():
         seen.update(dict.fromkeys(registry.get(model).columns(scene)))
@@ -32,7 +43,19 @@ def importable_columns(scene) -> tuple[str, ...]:
 
 
 def scene_grid(scene) -> np.ndarray:
-    """The scene's output times (a static scene's step fractions)."""
+    """The scene's output times (a static scene's step fractions).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    ndarray, shape (n + 1,)
+        k output_interval for k = 0 .. n, n = duration / output_interval (s); for a static
+        scene the step fractions 0, 1 / load_steps, ..., 1.
+    """
     if scene.analysis.static:
         return np.linspace(0.0, 1.0, scene.analysis.load_steps + 1)
     n = round(scene.duration / scene.output_interval)
@@ -40,8 +63,28 @@ def scene_grid(scene) -> np.ndarray:
 
 
 def read_columns(path: Path) -> dict[str, np.ndarray]:
-    """The file's columns by name: a CSV with a header row, or an HDF5 file with one 1-d dataset per
-    column (at its root, or ``t`` at the root and the others in ``series/``, as beamval writes)."""
+    """The file's columns by name, from a CSV with a header row or an HDF5 file.
+
+    An HDF5 file holds one 1-d dataset per column, at its root, or ``t`` at the root and the
+    others in ``series/``, as beamval writes.
+
+    Parameters
+    ----------
+    path : Path
+        The file to import.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Each column's values as floats, by the name its header or dataset gives it.
+
+    Raises
+    ------
+    ResultError
+        Naming the file (and the row and column where one is wrong): a missing file, neither
+        HDF5 nor UTF-8 text, an empty CSV, a row of the wrong length, a field that is not a
+        number, a column named twice, a dataset that is not 1-d.
+    """
     if not path.is_file():
         raise ResultError(path, "no such file to import")
     if h5py.is_hdf5(path):
@@ -83,7 +126,36 @@ def read_columns(path: Path) -> dict[str, np.ndarray]:
 
 
 def checked_series(path: Path, columns: dict, scene) -> tuple[np.ndarray, dict, str]:
-    """(the scene's grid, the series on it, how they got there: "same grid" or "interpolated ...")."""
+    """The imported columns checked and put on the scene's output grid.
+
+    Samples that lie on the grid (within ``GRID_TOLERANCE`` of the output interval) are kept
+    bit for bit; others are interpolated linearly onto it.
+
+    Parameters
+    ----------
+    path : Path
+        The file the columns were read from, named in refusals.
+    columns : dict of str to ndarray
+        The file's columns (`read_columns`), ``t`` among them.
+    scene : Scene
+        The scene the import is a result of.
+
+    Returns
+    -------
+    t : ndarray
+        The scene's grid (`scene_grid`).
+    series : dict of str to ndarray
+        Every column but ``t``, on that grid.
+    how : str
+        "same grid", or "interpolated (linearly) from N samples onto the scene's M".
+
+    Raises
+    ------
+    ResultError
+        Naming the file, row and column: no ``t``, a column the scene does not have, columns of
+        unequal lengths, a value that is not finite, fewer than two samples, ``t`` not strictly
+        increasing or not covering the run.
+    """
     row = 1 if h5py.is_hdf5(path) else 2          # a CSV's first sample is on its second line
     where = "sample" if row == 1 else "row"
     if "t" not in columns:
@@ -123,8 +195,35 @@ def checked_series(path: Path, columns: dict, scene) -> tuple[np.ndarray, dict, 
 
 
 def import_result(scene, source, name: str, out) -> tuple[Path, str]:
-    """Write ``source``'s series as the result ``name`` of ``scene`` at ``out``; returns (the path,
-    how the series met the grid). ResultError for anything that is not right, before writing."""
+    """Write ``source``'s series as the result ``name`` of ``scene`` at ``out``.
+
+    The result's metadata say it was imported, from which file, that file's sha256, and how
+    its series met the grid. Anything that is not right is refused before writing.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene the series are a result of.
+    source : path-like
+        A CSV or HDF5 file (`read_columns`).
+    name : str
+        The result's model name: a letter, then up to 63 letters, digits, '_', '.' or '-';
+        not the name of an installed model.
+    out : path-like
+        The result file to write.
+
+    Returns
+    -------
+    path : Path
+        The result file written.
+    how : str
+        How the series met the grid (`checked_series`).
+
+    Raises
+    ------
+    ResultError
+        For a name that is not allowed, and whatever `read_columns` and `checked_series` refuse.
+    """
     source, out = Path(source), Path(out)
     if not NAME.fullmatch(name):
         raise ResultError(source, f"--as {name!r}: a name starts with a letter and holds letters, digits, "

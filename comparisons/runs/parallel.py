@@ -45,6 +45,22 @@ SECONDS_PER_SIMULATED_SECOND = 1.5     # one elastic beam: modal with the scenes
 
 @dataclass(frozen=True)
 class Task:
+    """One model run of a scene, to be done in a worker process.
+
+    Parameters
+    ----------
+    scene_path : str
+        The scene file.
+    model : str
+        The model's name in the registry.
+    out : str
+        The result file the run writes.
+    overrides : tuple of (str, object), optional
+        (option, value) pairs over the scene's own options for the model; a list value is
+        kept as a tuple, so that the task stays hashable.
+    label : str, optional
+        How the progress bar names the run; its result file's name when empty.
+    """
     scene_path: str
     model: str
     out: str
@@ -52,11 +68,35 @@ class Task:
     label: str = ""             # how the progress bar names the run (default: its result file's name)
 
     def options(self) -> dict:
+        """The overrides as the run's keyword options.
+
+        Returns
+        -------
+        dict
+            Each option's name and value, tuples turned back into lists.
+        """
         return {k: list(v) if isinstance(v, tuple) else v for k, v in self.overrides}
 
 
 @dataclass
 class Outcome:
+    """How one task went.
+
+    Parameters
+    ----------
+    task : Task
+        The task.
+    status : str
+        "ok", the model's failure text, or "error: <exception type>" for an exception.
+    t_end : float
+        The last time of its result (s, or the step fraction of a static scene); 0 after an error.
+    wall_time : float
+        Wall seconds the worker spent on it, the warm-up of the model's kernels included.
+    message : str, optional
+        Where the run stopped and why, or the exception's text; empty for a run that went well.
+    error : Exception or None, optional
+        A ResultError (the file refused or not written), for a caller to raise; None otherwise.
+    """
     task: Task
     status: str                 # "ok", the model's failure text, or "error: ..." for an exception
     t_end: float
@@ -133,7 +173,21 @@ def _compile(scene_paths: list[str], model: str) -> float:
 
 
 def cost(task: Task, scene) -> float:
-    """Rough wall seconds of a run (2-core machine, measured), to start the longest first."""
+    """Rough wall seconds of a run (2-core machine, measured), to start the longest first.
+
+    Parameters
+    ----------
+    task : Task
+        The run.
+    scene : Scene
+        Its scene, read.
+
+    Returns
+    -------
+    float
+        ``SECONDS_PER_SIMULATED_SECOND`` times the model's relative cost of the scene with the
+        task's options (s).
+    """
     from .. import registry
     return SECONDS_PER_SIMULATED_SECOND * registry.get(task.model).relative_cost(scene, task.options())
 
@@ -142,22 +196,57 @@ STATIC_COMPILE_SHARE = 0.2        # of a model's cold compile, what its static s
 
 
 def compile_cost(model: str) -> float:
-    """A model's cold compile, s (0 for a model that compiles nothing)."""
+    """A model's cold compile, s (0 for a model that compiles nothing).
+
+    Parameters
+    ----------
+    model : str
+        The model's name in the registry.
+
+    Returns
+    -------
+    float
+        The model's declared ``compile_seconds`` (s).
+    """
     from .. import registry
     return registry.get(model).compile_seconds
 
 
 def run_tasks(tasks: list[Task], durations: list[float], costs: list[float], jobs: int = 2,
               progress: bool = True, after=None, expected_followups: float = 0.0) -> tuple[list[Outcome], list]:
-    """Run every task; returns (outcomes in the order of ``tasks``, the follow-ups' values).
+    """Run every task, the longest first, in `jobs` worker processes.
 
     Each task writes its own result file. With several processes, each model's kernels are
     compiled first (``_compile``), and a model's runs start as soon as its compile is done.
-    ``after(outcome)``, called in this process as each task finishes, may return
-    ``(function, args, cost)``, or a list of them: follow-ups (say, a report page once its scene's
-    runs are in) that the same workers run while the other tasks go on; picklable module-level functions.
-    ``expected_followups``: their total cost as the caller foresees it, counted in the progress
-    bar from the start, so that the bar does not step back as they come.
+    SIGTERM stops the workers as an interrupt does.
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The runs.
+    durations : list of float
+        Each task's simulated duration (s), to turn its progress reports into work done.
+    costs : list of float
+        Each task's estimated wall time (s, `cost`): the order of starts and the bar's weights.
+    jobs : int, optional
+        Worker processes; 1 runs every task in this process.
+    progress : bool, optional
+        Show one progress bar for all tasks.
+    after : callable, optional
+        ``after(outcome)``, called in this process as each task finishes, may return
+        ``(function, args, cost)``, or a list of them: follow-ups (say, a report page once its
+        scene's runs are in) that the same workers run while the other tasks go on; picklable
+        module-level functions.
+    expected_followups : float, optional
+        The follow-ups' total cost as the caller foresees it (s), counted in the progress bar
+        from the start, so that the bar does not step back as they come.
+
+    Returns
+    -------
+    outcomes : list of Outcome
+        One per task, in the order of ``tasks``.
+    followups : list
+        The follow-ups' return values, in the order they finished.
     """
     for t in tasks:
         Path(t.out).parent.mkdir(parents=True, exist_ok=True)

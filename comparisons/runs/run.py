@@ -18,8 +18,33 @@ MAX_ESTIMATE = 3600.0             # s: a run estimated to take longer is refused
 
 
 def run_model(scene: Scene, model: str, progress=None, snapshot_times=(), **overrides):
-    """A model's RunOutput on ``scene`` with ``overrides`` over its options, in this process, writing
-    nothing; an option the model refuses once it sees the system is refused naming the scene's file."""
+    """Run a model on ``scene`` in this process, writing nothing.
+
+    An option the model refuses once it sees the system is refused naming the scene's file.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    progress : callable, optional
+        ``progress(t, t_end)`` as the run advances; raising StopIteration stops it.
+    snapshot_times : sequence of float, optional
+        Times (s) at which to keep the beams' shapes for the pictures.
+    **overrides
+        Option values over the scene's own for the model.
+
+    Returns
+    -------
+    RunOutput
+        What the run computed (``comparisons.models.protocol.RunOutput``).
+
+    Raises
+    ------
+    SceneError
+        Naming the scene's file and ``<model>.<option>`` for an option the model refuses.
+    """
     try:
         return registry.get(model).run(scene, overrides, progress, snapshot_times)
     except registry.OptionProblem as e:
@@ -27,7 +52,27 @@ def run_model(scene: Scene, model: str, progress=None, snapshot_times=(), **over
 
 
 def estimated(scene: Scene, model: str, **overrides):
-    """The run's cost estimate, or None where its model cannot say (the FE reference, statics)."""
+    """The run's cost estimate, or None where its model cannot say (the FE reference, statics).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    **overrides
+        Option values over the scene's own for the model.
+
+    Returns
+    -------
+    object or None
+        The model's estimate (with ``seconds``, ``describe()`` and ``as_stats()``), or None.
+
+    Raises
+    ------
+    SceneError
+        Naming the scene's file and ``<model>.<option>`` for an option the model refuses.
+    """
     try:
         return registry.get(model).estimate(scene, overrides)
     except registry.OptionProblem as e:
@@ -35,8 +80,28 @@ def estimated(scene: Scene, model: str, **overrides):
 
 
 class EstimateTooLong(SceneError):
-    """A run estimated above the limit, refused before it computes: names the option that makes it
-    cost what it does, and cheaper choices with their estimates."""
+    """A run estimated above the limit, refused before it computes.
+
+    The message names the option that makes it cost what it does, and cheaper choices with
+    their estimates (the model's ``explain_estimate``).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene whose file the refusal names.
+    model : str
+        The model's name in the registry.
+    estimate : object
+        The run's estimate; ``estimate.seconds`` is above `limit`.
+    limit : float
+        The longest estimate allowed (s).
+    force_option : str, optional
+        How the user forces the run anyway, named in the message.
+    origin : str, optional
+        Words put before the estimate in the message (say, which point of a study).
+    **overrides
+        Option values over the scene's own for the model.
+    """
 
     def __init__(self, scene: Scene, model: str, estimate, limit: float, force_option: str = "--force",
                  origin: str = "", **overrides):
@@ -49,17 +114,68 @@ class EstimateTooLong(SceneError):
 
 def refuse_if_too_long(scene: Scene, model: str, estimate, limit: float | None, force: bool,
                        force_option: str = "--force", origin: str = "", **overrides):
-    """Raise EstimateTooLong where the estimate is above ``limit`` s and the run is not forced."""
+    """Raise EstimateTooLong where the estimate is above ``limit`` s and the run is not forced.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    estimate : object or None
+        The run's estimate (`estimated`); None is never refused.
+    limit : float or None
+        The longest estimate allowed (s); None allows any.
+    force : bool
+        Run anyway.
+    force_option : str, optional
+        How the user forces the run, named in the message.
+    origin : str, optional
+        Words put before the estimate in the message.
+    **overrides
+        Option values over the scene's own for the model.
+
+    Raises
+    ------
+    EstimateTooLong
+        When the estimate is above the limit and the run is not forced.
+    """
     if estimate is not None and limit is not None and not force and estimate.seconds > limit:
         raise EstimateTooLong(scene, model, estimate, limit, force_option, origin, **overrides)
 
 
 def default_output(scene: Scene, model: str) -> Path:
+    """Where a run's result goes unless told: ``results/<scene>.<model>.h5``.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name.
+
+    Returns
+    -------
+    Path
+        The path, relative to the current folder.
+    """
     return Path("results") / f"{scene.name}.{model}.h5"
 
 
 class RunInterrupted(Exception):
-    """SIGINT or SIGTERM came during run_scene(..., signals=True); what was computed is written at ``path``."""
+    """SIGINT or SIGTERM came during run_scene(..., signals=True); what was computed is written at ``path``.
+
+    Parameters
+    ----------
+    path : Path
+        The result file written.
+    result : RunOutput
+        What the run computed before it stopped (or all of it, if the signal came at its end).
+    model : str
+        The model's name, for the message.
+    signum : int
+        The signal's number; ``exit_code`` is 128 + signum, the shell's code for it.
+    """
 
     def __init__(self, path: Path, result, model: str, signum: int):
         self.path, self.result, self.signum = path, result, signum
@@ -110,18 +226,55 @@ class _SignalsStop:
 
 def run_scene(scene: Scene, model: str, out=None, progress: bool = True, on_progress=None,
               signals: bool = False, estimate=None, **overrides):
-    """Run one model on a scene and write its result file; returns (path, result).
+    """Run one model on a scene and write its result file.
 
-    A run is estimated first where its model can (a modal run) (``estimated``, or the ``estimate`` given): the estimate is
-    shown above the progress bar and kept in the result's stats beside the measured figures
-    (``estimated_wall_time``, ``estimated_steps``, ...).
+    A run is estimated first where its model can (a modal run) (``estimated``, or the
+    ``estimate`` given): the estimate is shown above the progress bar and kept in the result's
+    stats beside the measured figures (``estimated_wall_time``, ``estimated_steps``, ...). The
+    output path is checked before computing. With ``signals`` (main thread only), SIGINT and
+    SIGTERM stop the run at its next progress report instead of killing it: what was computed
+    is written with status "interrupted at t = ... s (SIGINT)" (or SIGTERM), and RunInterrupted
+    is raised after writing, carrying the path, the result and the exit code. Signals during
+    the writing wait for it to end, so the file is whole.
 
-    ``on_progress(t, t_end)``, if given, is called as the run advances (besides the progress bar).
-    The output path is checked before computing (results.ResultError). With ``signals`` (main thread
-    only), SIGINT and SIGTERM stop the run at its next progress report instead of killing it:
-    what was computed is written with status "interrupted at t = ... s (SIGINT)" (or SIGTERM), and
-    RunInterrupted is raised after writing, carrying the path, the result and the exit code. Signals
-    during the writing wait for it to end, so the file is whole."""
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    out : path-like, optional
+        The result file; ``default_output`` when None.
+    progress : bool, optional
+        Show the estimate and a progress bar on stderr.
+    on_progress : callable, optional
+        ``on_progress(t, t_end)``, called as the run advances (besides the progress bar).
+    signals : bool, optional
+        Stop at SIGINT or SIGTERM and keep what was computed, as above.
+    estimate : object, optional
+        The run's estimate, if the caller has made it; else made here.
+    **overrides
+        Option values over the scene's own for the model.
+
+    Returns
+    -------
+    path : Path
+        The result file written.
+    result : RunOutput
+        What the run computed.
+
+    Raises
+    ------
+    SceneError
+        When the machine cannot hold the run, or the model refuses an option.
+    UnknownModel
+        When no installed package declares `model`.
+    ResultError
+        When the output path cannot be written (checked before computing), or the run's other
+        files cannot (ResultWriteError, the result file itself kept).
+    RunInterrupted
+        With ``signals``, after writing, when a signal stopped the run.
+    """
     refuse_if_too_big(scene, model, overrides)    # and UnknownModel, naming the installed ones
     out = check_writable(out or default_output(scene, model))
     with _SignalsStop(signals) as caught:
