@@ -34,9 +34,9 @@ PUBLIC = ["fem_reference", "rigid_model",
           "comparisons.metrics.energy", "comparisons.metrics.errors", "comparisons.metrics.events",
           "comparisons.metrics.grids", "comparisons.metrics.oscillation", "comparisons.metrics.tables",
           "comparisons.models.systems", "comparisons.report.beam_pictures",
-          "comparisons.runs.feasibility", "comparisons.runs.files", "comparisons.runs.folders",
-          "comparisons.runs.imported", "comparisons.runs.parallel", "comparisons.runs.run",
-          "comparisons.runs.snapshots",
+          "comparisons.runs.baselines", "comparisons.runs.feasibility", "comparisons.runs.files",
+          "comparisons.runs.folders", "comparisons.runs.imported", "comparisons.runs.parallel",
+          "comparisons.runs.results", "comparisons.runs.run", "comparisons.runs.snapshots",
           "comparisons.scenes.catalogue", "comparisons.scenes.histories"]
 
 # The checks a docstring must pass, and why. The others numpydoc offers are style or editorial

@@ -57,8 +57,19 @@ FORMAT_VERSION = 2
 
 @dataclass(frozen=True)
 class Perturbation:
-    """One way another machine computes differently: environment variables for a process of its
-    own, and whether the initial state is moved by round-off."""
+    """One way another machine computes differently, emulated in a process of its own.
+
+    Parameters
+    ----------
+    name : str
+        The perturbation's name in a baseline's derivation ("openblas-Haswell", ...).
+    env : dict of str to str, optional
+        Environment variables set for the process.
+    nudge : bool, optional
+        Move the initial state by round-off (`nudged`).
+    needs_own_cache : bool, optional
+        The compiled code differs, so the process needs a numba cache of its own.
+    """
 
     name: str
     env: dict = field(default_factory=dict)
@@ -72,6 +83,14 @@ OPENBLAS_CORES = (("Prescott", {"pni"}), ("Nehalem", {"sse4_2"}), ("Sandybridge"
 
 
 def cpu_flags() -> set[str]:
+    """The CPU's feature flags, as Linux lists them in /proc/cpuinfo.
+
+    Returns
+    -------
+    set of str
+        The flags ("avx2", "fma", ...) of the first ``flags`` (x86) or ``Features`` (ARM) line;
+        empty where /proc/cpuinfo cannot be read.
+    """
     try:
         text = Path("/proc/cpuinfo").read_text()
     except OSError:
@@ -81,14 +100,30 @@ def cpu_flags() -> set[str]:
 
 
 def numpy_dispatch() -> list[str]:
-    """The SIMD targets numpy dispatches to on this CPU (beyond its compiled baseline)."""
+    """The SIMD targets numpy dispatches to on this CPU (beyond its compiled baseline).
+
+    Returns
+    -------
+    list of str
+        The targets ("AVX2", "AVX512F", ...) this CPU has, of those numpy was built to dispatch to.
+    """
     from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
     return [f for f in __cpu_dispatch__ if __cpu_features__.get(f)]
 
 
 def perturbations() -> list[Perturbation]:
-    """The perturbations this machine can run (a core type the CPU lacks would die of an illegal
-    instruction, so only those it can run are listed)."""
+    """The perturbations this machine can run.
+
+    A core type the CPU lacks would die of an illegal instruction, so only the OpenBLAS core
+    types it can run are listed.
+
+    Returns
+    -------
+    list of Perturbation
+        OpenBLAS's core types (x86-64 only), another OpenBLAS thread count, numba for a generic
+        CPU at another optimisation level, numpy without its SIMD dispatch (where it has any),
+        and the initial state nudged by round-off.
+    """
     out = []
     if platform.machine().lower() in ("x86_64", "amd64"):
         flags = cpu_flags()
@@ -107,7 +142,19 @@ def perturbations() -> list[Perturbation]:
 
 
 def environment(p: Perturbation) -> dict:
-    """The environment of a process that runs under ``p``."""
+    """The environment of a process that runs under ``p``.
+
+    Parameters
+    ----------
+    p : Perturbation
+        The perturbation.
+
+    Returns
+    -------
+    dict of str to str
+        This process's environment with ``p.env`` over it, and a numba cache of its own in the
+        temporary folder (kept between commands) where ``p`` needs one.
+    """
     env = {**os.environ, **p.env}
     if p.needs_own_cache:                   # kept between commands: numba checks its entries' sources
         env["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(), f"beamval-numba-{p.name}")
@@ -115,8 +162,20 @@ def environment(p: Perturbation) -> dict:
 
 
 def nudged(scene: Scene) -> Scene:
-    """The scene with its initial state moved by a few units of round-off: every beam's initial
-    angle and every clamp's initial rotation (a static scene has no initial state: its loads)."""
+    """The scene with its initial state moved by a few units of round-off.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    Scene
+        A copy with every beam's initial angle moved by 4 machine epsilons (rad; times the
+        angle where it exceeds 1 rad) and every clamp's initial rotation by 4 epsilons (rad); a
+        static scene has no initial state, so its loads are scaled by 1 + 4 eps instead.
+    """
     if scene.analysis.static:
         loads = tuple(replace(ld, force=tuple(f * (1 + ROUND_OFF) for f in ld.force), moment=ld.moment * (1 + ROUND_OFF))
                       for ld in scene.loads)
@@ -131,12 +190,38 @@ def nudged(scene: Scene) -> Scene:
 # ---------------------------------------------------------------- runs
 
 def short(scene: Scene, duration: float = DURATION) -> Scene:
+    """The scene cut to a baseline's short run, without pictures.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    duration : float, optional
+        The longest simulated time kept (s); a static scene keeps its load steps.
+
+    Returns
+    -------
+    Scene
+        A copy lasting min(duration, scene.duration), with no picture times.
+    """
     if scene.analysis.static:
         return replace(scene, picture_times=())
     return replace(scene, duration=min(duration, scene.duration), picture_times=())
 
 
 def columns(scene: Scene) -> list[str]:
+    """The columns a baseline keeps: every beam's, plastic strains only for elastic-plastic beams.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    list of str
+        The MODEL.md section 4 columns of each beam, with its probes, in beam order.
+    """
     return [c for i, b in enumerate(scene.beams, start=1)
             for c in beam_columns(i, scene.probes, plastic=b.material == "elastic-plastic",
                                   static=scene.analysis.static)]
@@ -144,8 +229,34 @@ def columns(scene: Scene) -> list[str]:
 
 def compute(scene: Scene, model: str, duration: float = DURATION, nudge: bool = False,
             step: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(t, samples by column) of a short run, in this process, at fixed steps of ``step`` s if > 0
-    (the model's ``fixed_step_overrides``)."""
+    """A baseline's short run, in this process.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    duration : float, optional
+        The run's length (s), at most the scene's (`short`).
+    nudge : bool, optional
+        Move the initial state by round-off first (`nudged`).
+    step : float, optional
+        A fixed step (s) if > 0 (the model's ``fixed_step_overrides``); 0 is the model's own
+        stepping.
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+        The output times (s), or the step fractions of a static scene.
+    samples : ndarray, shape (n, n_columns)
+        The samples, one column per name of `columns`.
+
+    Raises
+    ------
+    ResultError
+        Naming the scene's file when the run stops before its end.
+    """
     s = short(nudged(scene) if nudge else scene, duration)
     res = run_model(s, model, **registry.get(model).fixed_step_overrides(step))
     if res.status != "ok":
@@ -154,7 +265,22 @@ def compute(scene: Scene, model: str, duration: float = DURATION, nudge: bool = 
 
 
 def step_for(scene: Scene, model: str, duration: float = DURATION) -> float:
-    """The fixed step of a baseline run (the model's ``baseline_step``): 0 for its own stepping."""
+    """The fixed step of a baseline run (the model's ``baseline_step``): 0 for its own stepping.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    duration : float, optional
+        The run's length (s).
+
+    Returns
+    -------
+    float
+        The step (s), or 0.
+    """
     return registry.get(model).baseline_step(scene, duration)
 
 
@@ -168,7 +294,28 @@ np.savez(out, *[compute(load_scene(scene), model, duration, nudge, step)[1] for 
 
 
 def compute_perturbed(jobs: list[tuple[str, str, float, float]], p: Perturbation, folder) -> list[np.ndarray]:
-    """The samples of every (scene path, model, duration, step) under one perturbation, in one process."""
+    """The samples of every (scene path, model, duration, step) under one perturbation, in one process.
+
+    Parameters
+    ----------
+    jobs : list of (str, str, float, float)
+        The runs: scene file, model name, duration (s) and fixed step (s, 0 for the model's own).
+    p : Perturbation
+        The perturbation the process runs under.
+    folder : path-like
+        A folder for the process's output file.
+
+    Returns
+    -------
+    list of ndarray
+        Each job's samples, as `compute` gives them, in the order of `jobs`.
+
+    Raises
+    ------
+    ResultError
+        When the process fails, naming the first job's scene file, the perturbation and the
+        process's last line of error output.
+    """
     env = environment(p)
     out = os.path.join(folder, f"{p.name}.npz")
     proc = subprocess.run([sys.executable, "-c", _PERTURBED, json.dumps(jobs), "1" if p.nudge else "0", out],
@@ -185,6 +332,34 @@ def compute_perturbed(jobs: list[tuple[str, str, float, float]], p: Perturbation
 
 @dataclass
 class Baseline:
+    """A golden baseline: a short run of a scene by one model, and each column's tolerance.
+
+    Parameters
+    ----------
+    scene_name : str
+        The baseline's name (`key_of`): a bundled scene's name, or a scene file's stem.
+    model : str
+        The model's name.
+    scene_text : str
+        The scene file's text it was made from.
+    duration : float
+        The run's length (s).
+    step : float
+        The model's fixed step (s); 0 for the scene's own stepping.
+    t : ndarray, shape (n,)
+        The output times (s), or step fractions.
+    columns : list of str
+        The columns' names (`columns`).
+    samples : ndarray, shape (n, n_columns)
+        The samples.
+    tolerance : dict of str to float
+        Each column's absolute tolerance (its unit's).
+    derivation : dict of str to dict
+        Each column's peak, movement under each perturbation, the largest one, and whether the
+        movement or the floor bounds it.
+    machine : dict, optional
+        What the movements were measured on (`this_machine`).
+    """
     scene_name: str
     model: str
     scene_text: str
@@ -199,25 +374,81 @@ class Baseline:
 
 
 def key_of(scene_arg: str) -> str:
-    """A baseline's name: a bundled scene's name ("hard/chain_5"), or a scene file's stem."""
+    """A baseline's name: a bundled scene's name ("hard/chain_5"), or a scene file's stem.
+
+    Parameters
+    ----------
+    scene_arg : str
+        A scene as the command line gives it: a bundled scene's name or a file's path.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return scene_arg if scene_arg in {**bundled_scenes(), **hard_scenes()} else Path(scene_arg).stem
 
 
 def path_of(folder, scene_arg: str, model: str) -> Path:
+    """A baseline's file: ``<folder>/<name>.<model>.h5``, a "/" of the name written "--".
+
+    Parameters
+    ----------
+    folder : path-like
+        The baselines' folder.
+    scene_arg : str
+        A bundled scene's name or a scene file's path (`key_of`).
+    model : str
+        The model's name.
+
+    Returns
+    -------
+    Path
+        The file.
+    """
     return Path(folder) / f"{key_of(scene_arg).replace('/', '--')}.{model}.h5"
 
 
 def scene_of(path) -> str:
-    """The bundled scene name a baseline file is of (the inverse of path_of)."""
+    """The bundled scene name a baseline file is of (the inverse of path_of).
+
+    Parameters
+    ----------
+    path : path-like
+        A baseline file.
+
+    Returns
+    -------
+    str
+        The scene's name ("hard/chain_5").
+    """
     return Path(path).name.rsplit(".", 2)[0].replace("--", "/")
 
 
 def model_of(path) -> str:
+    """The model a baseline file is of, read from its name (`path_of`).
+
+    Parameters
+    ----------
+    path : path-like
+        A baseline file.
+
+    Returns
+    -------
+    str
+        The model's name.
+    """
     return Path(path).name.rsplit(".", 2)[1]
 
 
 def this_machine() -> dict:
-    """What the baseline's movements were measured on."""
+    """What the baseline's movements were measured on.
+
+    Returns
+    -------
+    dict of str to str
+        The CPU's model name, the machine type, and the versions of Python, numpy, scipy and numba.
+    """
     import numba
     import scipy
     model = next((ln.partition(":")[2].strip() for ln in _cpuinfo_lines() if ln.startswith("model name")),
@@ -234,7 +465,25 @@ def _cpuinfo_lines() -> list[str]:
 
 
 def write(b: Baseline, folder) -> Path:
-    """Write baseline ``b`` into ``folder``, whole or not at all; ResultWriteError if it cannot be."""
+    """Write baseline ``b`` into ``folder``, whole or not at all.
+
+    Parameters
+    ----------
+    b : Baseline
+        The baseline.
+    folder : path-like
+        The baselines' folder, made if missing.
+
+    Returns
+    -------
+    Path
+        The file written (`path_of`).
+
+    Raises
+    ------
+    ResultWriteError
+        When the folder cannot take the file.
+    """
     from .files import hdf5_image, memory_hdf5
     from .results import write_whole
 
@@ -254,6 +503,23 @@ def write(b: Baseline, folder) -> Path:
 
 
 def read(path) -> Baseline:
+    """Read a baseline file that `write` wrote.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+
+    Returns
+    -------
+    Baseline
+        Its contents.
+
+    Raises
+    ------
+    ResultError
+        For a file that cannot be read, is not a baseline, or is of another format version.
+    """
     try:
         with h5py.File(path, "r") as f:
             a = f.attrs
@@ -272,7 +538,27 @@ def read(path) -> Baseline:
 # ---------------------------------------------------------------- bless and regress
 
 def derive(x: np.ndarray, moved: dict[str, np.ndarray], cols: list[str]) -> tuple[dict, dict]:
-    """Each column's tolerance from its peak and its movement under each perturbation."""
+    """Each column's tolerance from its peak and its movement under each perturbation.
+
+    The tolerance is ``SAFETY`` x max(the largest movement, ``FLOOR`` x the peak).
+
+    Parameters
+    ----------
+    x : ndarray, shape (n, n_columns)
+        The samples as run here.
+    moved : dict of str to ndarray, shape (n, n_columns)
+        The samples under each perturbation, by its name.
+    cols : list of str
+        The columns' names.
+
+    Returns
+    -------
+    tolerance : dict of str to float
+        Each column's absolute tolerance.
+    derivation : dict of str to dict
+        Each column's peak, movement under each perturbation, the largest one, and whether the
+        movement or the floor bounds it.
+    """
     tolerance, derivation = {}, {}
     for k, c in enumerate(cols):
         peak = float(np.max(np.abs(x[:, k])))
@@ -287,8 +573,32 @@ def derive(x: np.ndarray, moved: dict[str, np.ndarray], cols: list[str]) -> tupl
 
 def bless(scene_names, folder=DEFAULT, models=None, duration: float = DURATION,
           perturbations_run=None, say=lambda text: None) -> list[tuple[Baseline, list[str]]]:
-    """New baselines of the scenes as they are now, of ``models`` (the compared pair by default),
-    and what changed against the old ones. Every perturbation runs every scene in one process of its own."""
+    """New baselines of the scenes as they are now, and what changed against the old ones.
+
+    Every perturbation runs every scene in one process of its own. Each baseline is written
+    into ``folder``, over the old one.
+
+    Parameters
+    ----------
+    scene_names : sequence of str
+        Bundled scenes' names or scene files' paths.
+    folder : path-like, optional
+        The baselines' folder; the package's own by default.
+    models : sequence of str, optional
+        The models; the compared pair by default.
+    duration : float, optional
+        Each run's length (s).
+    perturbations_run : list of Perturbation, optional
+        The perturbations to measure under; all those this machine can run by default.
+    say : callable, optional
+        ``say(text)`` before each perturbation's process, for progress.
+
+    Returns
+    -------
+    list of (Baseline, list of str)
+        Each new baseline and its changes against the old one, in words: every column that moved
+        at all, the scene text if it changed, or why the old one is not comparable.
+    """
     models = registry.compared_pair() if models is None else models
     scenes = {name: load_scene(name) for name in scene_names}
     pairs = [(name, m) for name in scene_names for m in models]
@@ -327,6 +637,23 @@ def bless(scene_names, folder=DEFAULT, models=None, duration: float = DURATION,
 
 @dataclass
 class Shift:
+    """A column's largest movement against its baseline.
+
+    Parameters
+    ----------
+    scene : str
+        The baseline's scene name.
+    model : str
+        The model's name.
+    column : str
+        The column ("t" when the output times themselves differ).
+    time : float
+        Where it moved most (s, or step fraction).
+    size : float
+        By how much (the column's unit); inf for a column missing or a NaN.
+    tolerance : float
+        The column's tolerance.
+    """
     scene: str
     model: str
     column: str
@@ -335,12 +662,38 @@ class Shift:
     tolerance: float
 
     def describe(self) -> str:
+        """The shift in words, for bless's and regress's output.
+
+        Returns
+        -------
+        str
+            "<scene> [<model>] <column>: moved by <size> at t = <time> (tolerance <tolerance>)".
+        """
         return (f"{self.scene} [{self.model}] {self.column}: moved by {self.size:.3g} at t = {self.time:.6g} "
                 f"(tolerance {self.tolerance:.3g})")
 
 
 def shifts(base: Baseline, t, samples, cols, all_columns: bool = True) -> list[Shift]:
-    """Every column that moved beyond its tolerance (all columns that moved at all, for bless)."""
+    """Every column that moved beyond its tolerance (all columns that moved at all, for bless).
+
+    Parameters
+    ----------
+    base : Baseline
+        The baseline.
+    t : ndarray, shape (n,)
+        The new run's output times.
+    samples : ndarray, shape (n, n_columns)
+        The new run's samples.
+    cols : list of str
+        The new run's columns' names.
+    all_columns : bool, optional
+        Report every column that moved at all, not only those beyond their tolerance.
+
+    Returns
+    -------
+    list of Shift
+        One per column reported; a single shift of "t" when the output times differ.
+    """
     out = []
     if len(t) != len(base.t) or not np.allclose(t, base.t, rtol=0, atol=1e-12):
         return [Shift(base.scene_name, base.model, "t", float(t[-1]) if len(t) else 0.0, np.inf, 0.0)]
@@ -359,7 +712,21 @@ def shifts(base: Baseline, t, samples, cols, all_columns: bool = True) -> list[S
 
 @dataclass
 class Check:
-    """One scene and model against its baseline."""
+    """One scene and model against its baseline.
+
+    Parameters
+    ----------
+    scene : str
+        The baseline's scene name.
+    model : str
+        The model's name.
+    shifts : list of Shift
+        The columns that moved beyond their tolerance.
+    stale : bool
+        The scene's text is not the one the baseline was made from.
+    margin : float
+        The smallest tolerance / movement over the columns (inf: nothing moved).
+    """
 
     scene: str
     model: str
@@ -369,11 +736,34 @@ class Check:
 
     @property
     def passed(self) -> bool:
+        """Whether nothing moved beyond its tolerance and the baseline is of the scene as it is."""
         return not self.shifts and not self.stale
 
 
 def regress(scene_name: str, model: str, folder=DEFAULT, scene: Scene | None = None) -> Check:
-    """The scene as it is now (or ``scene``, an edited one) against its baseline."""
+    """The scene as it is now (or ``scene``, an edited one) against its baseline.
+
+    Parameters
+    ----------
+    scene_name : str
+        A bundled scene's name or a scene file's path.
+    model : str
+        The model's name.
+    folder : path-like, optional
+        The baselines' folder; the package's own by default.
+    scene : Scene, optional
+        The scene to run instead of the one `scene_name` loads.
+
+    Returns
+    -------
+    Check
+        The columns that moved beyond their tolerance, whether the baseline is stale, and the margin.
+
+    Raises
+    ------
+    ResultError
+        When the scene has no baseline there, it cannot be read, or the run stops early.
+    """
     path = path_of(folder, scene_name, model)
     if not path.exists():
         raise ResultError(path, f"no baseline; make one with: beamval bless {scene_name}")

@@ -47,7 +47,15 @@ ANALYSES = ("dynamic", "static")
 
 
 class ResultError(ValueError):
-    """A result file that cannot be written, read or used as asked; names the file and the fix."""
+    """A result file that cannot be written, read or used as asked; names the file and the fix.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    message : str
+        What is wrong and the fix; the error's text is "<path>: <message>".
+    """
 
     def __init__(self, path, message: str):
         self.path, self.message = str(path), message
@@ -58,8 +66,18 @@ class ResultError(ValueError):
 
 
 class ResultWriteError(ResultError):
-    """What was computed could not be written (a full, read-only or failing disk): the command
-    fails (exit 1), where a refused input (ResultError, exit 2) is the caller's to fix."""
+    """What was computed could not be written (a full, read-only or failing disk).
+
+    The command then fails (exit 1), where a refused input (ResultError, exit 2) is the
+    caller's to fix.
+
+    Parameters
+    ----------
+    path : path-like
+        The file that could not be written.
+    message : str
+        What is lost, the reason and the fixes.
+    """
 
 
 # the code a result depends on: the models and their adapters, and the harness's path from a scene
@@ -69,6 +87,13 @@ PACKAGES = ("modal_model", "fem_reference", "rigid_model", "comparisons.models",
 
 
 def suite_version() -> str:
+    """The installed beamval's version.
+
+    Returns
+    -------
+    str
+        The distribution's version, or "unknown" in a source tree that was not installed.
+    """
     try:
         return version("beamval")
     except PackageNotFoundError:
@@ -77,8 +102,16 @@ def suite_version() -> str:
 
 @functools.lru_cache(maxsize=1)
 def code_sha256() -> str:
-    """One hash of the source a result depends on (PACKAGES), as installed: it tells two builds of
-    one version apart (an edit, a checkout of another commit), with or without git."""
+    """One hash of the source a result depends on (PACKAGES), as installed.
+
+    It tells two builds of one version apart (an edit, a checkout of another commit), with or
+    without git. Computed once per process.
+
+    Returns
+    -------
+    str
+        The hex sha256 of every ``.py`` file of those packages, with its path, in sorted order.
+    """
     h = hashlib.sha256()
     for package in PACKAGES:
         root = Path(importlib.util.find_spec(package).origin).parent      # found, not imported
@@ -88,13 +121,41 @@ def code_sha256() -> str:
 
 
 def scene_sha256(text: str) -> str:
+    """The sha256 of a scene file's text, as result files record it.
+
+    Parameters
+    ----------
+    text : str
+        The scene file's text.
+
+    Returns
+    -------
+    str
+        The hex digest of its UTF-8 bytes.
+    """
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 # ---------------------------------------------------------------- writing
 
 def check_writable(path) -> Path:
-    """Refuse, before any computing, a result path that could not be written at the end."""
+    """Refuse, before any computing, a result path that could not be written at the end.
+
+    Parameters
+    ----------
+    path : path-like
+        The result file to be written; its folder is made if missing.
+
+    Returns
+    -------
+    Path
+        ``path``, its folder now existing and shown writable.
+
+    Raises
+    ------
+    ResultError
+        When the path is a folder, a parent is a file, or the folder cannot be made or written.
+    """
     path = Path(path)
     if path.is_dir():
         raise ResultError(path, "is a folder; give a file name for the result, such as "
@@ -165,7 +226,52 @@ def write_result(path, *, model: str, scene, t, series: dict, options: dict, sta
     """Write a whole result file at ``path``; when two runs write the same path, the later wins whole.
 
     The file is made in memory and written in one piece (files.write_atomic): a folder that cannot
-    take it raises ResultWriteError, naming the path and the reason, and leaves no partial file."""
+    take it raises ResultWriteError, naming the path and the reason, and leaves no partial file.
+    The layout is the module's.
+
+    Parameters
+    ----------
+    path : path-like
+        The result file.
+    model : str
+        The model's name (or an imported result's).
+    scene : Scene
+        The scene run: its name, path, title, text, duration and output interval are recorded.
+    t : array_like, shape (n,)
+        Output times (s), or a static solve's step fractions.
+    series : dict of str to array_like, shape (n,)
+        The columns (MODEL.md section 4 names, SI units).
+    options : dict
+        The model's option values as run.
+    stats : dict
+        Figures of the run (wall time, steps, ...); plain numbers, strings or booleans.
+    metadata : dict
+        Model-specific notes, kept as JSON.
+    status : str, optional
+        "ok", or why the run ended early.
+    t_fail : float or None, optional
+        Where it ended early (s or step fraction).
+    snapshots : dict or None, optional
+        Beam shapes in the ``runs.snapshots`` layout.
+    analysis : {"dynamic", "static"}, optional
+        The kind of analysis.
+    validity : str, optional
+        "valid", or from when the answer is not one, in words.
+    violation : dict or None, optional
+        The same as data: t and quantity, value, limit, or t and reason.
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown analysis.
+    ResultWriteError
+        When the folder cannot take the file.
+    """
     if analysis not in ANALYSES:
         raise ValueError(f"unknown analysis {analysis!r}; one of {', '.join(ANALYSES)}")
     path = Path(path)
@@ -218,6 +324,11 @@ def write_whole(path, data: bytes, lost: str, fix: str) -> Path:
     fix : str
         The other way out besides the disk's own fix ("choose another output path").
 
+    Returns
+    -------
+    Path
+        ``path``.
+
     Raises
     ------
     ResultWriteError
@@ -236,6 +347,37 @@ def write_whole(path, data: bytes, lost: str, fix: str) -> Path:
 
 @dataclass
 class Result:
+    """A result file read back (`read_result`).
+
+    Indexing by a column's name gives its series; ``"t"`` (or ``"step_fraction"``) gives ``t``.
+
+    Parameters
+    ----------
+    path : str
+        The file it was read from.
+    model : str
+        The model's name, or an imported result's.
+    status : str
+        "ok", or why the run ended early.
+    t_fail : float or None
+        Where it ended early (s, or step fraction); None for a whole run.
+    t : ndarray, shape (n,)
+        Output times (s), or a static solve's step fractions.
+    series : dict of str to ndarray, shape (n,)
+        The columns (MODEL.md section 4 names, SI units).
+    options : dict
+        The model's option values as run.
+    stats : dict
+        Figures of the run (wall time, steps, ...).
+    metadata : dict
+        Model-specific notes.
+    scene_text : str
+        The scene file's text, as run.
+    attrs : dict
+        The file's root attributes (the module's layout), as plain Python values.
+    snapshots : dict or None, optional
+        Beam shapes in the ``runs.snapshots`` layout, if kept.
+    """
     path: str
     model: str
     status: str
@@ -250,6 +392,13 @@ class Result:
     snapshots: dict | None = None
 
     def columns(self) -> list[str]:
+        """The series' names, in the file's order.
+
+        Returns
+        -------
+        list of str
+            Every column but ``t``.
+        """
         return list(self.series)
 
     def __getitem__(self, name) -> np.ndarray:
@@ -257,10 +406,12 @@ class Result:
 
     @property
     def scene_sha256(self) -> str:
+        """The sha256 of the scene text it was computed from ("" if the file does not say)."""
         return self.attrs.get("scene_sha256", "")
 
     @property
     def analysis(self) -> str:
+        """The kind of analysis, "dynamic" or "static"."""
         return self.attrs.get("analysis", "dynamic")
 
     @property
@@ -270,8 +421,11 @@ class Result:
 
     @property
     def violation(self) -> dict | None:
-        """Where the run left its model's validity, as data: t and either quantity, value and limit
-        (a stated limit exceeded) or reason (a failure); None for a valid run."""
+        """Where the run left its model's validity, as data; None for a valid run.
+
+        A dict of t and either quantity, value and limit (a stated limit exceeded) or reason (a
+        failure).
+        """
         t = _plain(self.attrs.get("validity_t"))
         if t is None or not np.isfinite(t):
             return None
@@ -283,11 +437,13 @@ class Result:
 
     @property
     def invalid_from(self) -> float | None:
+        """Where the run left its model's validity (s, or step fraction); None for a valid run."""
         v = self.violation
         return None if v is None else v["t"]
 
     @property
     def t_end(self) -> float:
+        """The last output time (s, or step fraction); 0 for a result without samples."""
         return float(self.t[-1]) if len(self.t) else 0.0
 
 
@@ -298,8 +454,25 @@ def _rerun(path, model=None) -> str:
 def read_result(path) -> Result:
     """Read a whole result file, every dataset at once, so that damage is found here and not later.
 
-    Raises ResultError, naming the file and the fix, for a missing, empty, truncated, damaged,
-    foreign or other-version file."""
+    Every dataset's Fletcher-32 checksum, the attributes' sha256 and the scene text's sha256
+    are checked.
+
+    Parameters
+    ----------
+    path : path-like
+        The result file.
+
+    Returns
+    -------
+    Result
+        The file's contents.
+
+    Raises
+    ------
+    ResultError
+        Naming the file and the fix, for a missing, unreadable, empty, truncated, damaged,
+        foreign or other-version file.
+    """
     path = Path(path)
     if not path.exists():
         raise ResultError(path, "no such result file")
@@ -379,8 +552,20 @@ STATIC_ABSCISSA = "step_fraction"     # a static result's /t: the fraction of th
 
 
 def export_columns(result: Result) -> list[str]:
-    """The MODEL.md section 4 columns and the tip positions in their documented order, then the
-    energies, then any extra columns (probes, the load factor)."""
+    """The columns of a result's export, in their documented order.
+
+    Parameters
+    ----------
+    result : Result
+        The result.
+
+    Returns
+    -------
+    list of str
+        The abscissa (``t``, or ``step_fraction`` for a static result), then per beam the MODEL.md
+        section 4 columns and the tip positions the result holds, then the energies, then any
+        extra columns (probes, the load factor).
+    """
     n = 1
     while f"theta_{n + 1}" in result.series:
         n += 1
@@ -391,6 +576,20 @@ def export_columns(result: Result) -> list[str]:
 
 
 def export_csv(result: Result, path) -> Path:
+    """Write a result's columns as CSV, a header row then one row per sample (10 significant digits).
+
+    Parameters
+    ----------
+    result : Result
+        The result.
+    path : path-like
+        The CSV file to write.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     cols = export_columns(result)
     table = np.column_stack([result[c] for c in cols])
     np.savetxt(path, table, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
