@@ -121,7 +121,7 @@ def _compared(args, scene) -> tuple[dict, str, str | None]:
 
 def _compare(args) -> int:
     from .metrics import compare
-    from .report.compared import compare_results
+    from .report.compared import beyond_validity, compare_results, judged_span
     from .runs.parallel import Task, cost, run_tasks
     from .runs.provenance import check_results
 
@@ -155,7 +155,10 @@ def _compare(args) -> int:
         cmp = compare_results(scene, read[name], read[reference])
         print(f"{scene.title}: {name} {paths[name]} against {reference} {paths[reference]} ({cmp.grid})"
               + (f" (forced: {'; '.join(forced)})" if forced else ""))
+        print(f"metrics taken {judged_span(cmp)}")
         print(compare.format_table(cmp))
+        for line in beyond_validity(cmp):
+            print(line)
         print(compare.format_failures(cmp))
         passed &= cmp.passed
     for name, r in read.items():
@@ -191,11 +194,16 @@ def _report(args) -> int:
         print(f"beamval: {e}", file=sys.stderr)
         return 2
     print(f"written {made.index}")
+    status = 0
     if made.failed:
         print(f"beamval report: {len(made.failed)} scene(s) failed, shown as failed on the index: "
               + "; ".join(made.failed), file=sys.stderr)
-        return 1
-    return 0
+        status = 1
+    if made.unexpected:
+        print(f"beamval report: {len(made.unexpected)} hard case(s) did not behave as they declare "
+              "([scene] expect), shown as unexpected on the index: " + "; ".join(made.unexpected), file=sys.stderr)
+        status = 1
+    return status
 
 
 def model_name(text: str) -> str:
@@ -292,7 +300,9 @@ def _study(args) -> int:
             print(f"no swept configuration reaches {quantity}.{metric} <= {limit:g}")
             return 1
         print(f"cheapest configuration with {quantity}.{metric} <= {limit:g}: {best['label']} "
-              f"({best[f'{quantity}.{metric}']:.3g}, {best['wall_s']:.3g} s)")
+              f"({best[f'{quantity}.{metric}']:.3g}, {best['wall_s']:.3g} s)"
+              + (f"; judged up to t = {best['judged_until']:.4g} s only, where a run left its validity"
+                 if best.get("judged_until") is not None else ""))
         if args.write_scene:
             point = next(p for p in points if p.label == best["label"])
             Path(args.write_scene).write_text(answer.scene_with(scene, point))

@@ -14,11 +14,80 @@ def both(name):
 
 
 def test_every_hard_case_loads_and_says_what_must_hold():
+    from comparisons.scenes.schema import EXPECTATIONS
     cases = hard_scenes()
     assert len(cases) >= 15
     for name, path in cases.items():
-        load_scene(name)
+        assert load_scene(name).expect in EXPECTATIONS, name       # each declares its outcome
         assert "What must hold" in path.read_text(), name
+
+
+# ---------------------------------------------------------------- the hard-cases table, on constructed runs
+
+T = np.linspace(0.0, 1.0, 1001)
+FLAG = 0.5                          # s: where the constructed judged run leaves its validity
+
+
+def constructed_run(leak_from=None, flag=None, status="ok", until=1.0, model="modal"):
+    """One beam swinging with a closed energy balance (E_kin + E_grav constant), leaking energy at
+    10 W after ``leak_from``; ``flag`` is where it says it left its validity, ``until`` where it ends."""
+    from types import SimpleNamespace
+    t = T[T <= until]
+    e_kin = 0.5 * (1.8 * np.cos(6.0 * t)) ** 2
+    leak = 0.0 if leak_from is None else 10.0 * np.clip(t - leak_from, 0.0, None)
+    series = {"theta_1": 0.3 * np.sin(6.0 * t), "omega_1": 1.8 * np.cos(6.0 * t), "w_mid_1": 1e-4 * np.sin(300 * t),
+              "M_mid_1": 0.2 * np.sin(300 * t), "E_kin": e_kin, "E_grav": 1.62 - e_kin + leak, "E_elastic": 0 * t}
+    violation = None if flag is None else {"t": flag, "quantity": "|w| / l", "value": 0.2, "limit": 0.1}
+    return SimpleNamespace(model=model, t=t, series=series, status=status, violation=violation,
+                           validity="valid" if flag is None else f"invalid from t = {flag} s: |w| / l = 0.2 exceeds "
+                                                                 "its limit 0.1")
+
+
+def hard_page(title, expect, judged, reference=None):
+    from dataclasses import replace
+    from comparisons.report.pages import ScenePage
+    scene = load_scene("paper_single_elastic")
+    scene = replace(scene, title=title, expect=expect, path=str(scene.path).replace("paper_single_elastic", "hard/x"),
+                    acceptance={"energy.judged_rel_residual": 1e-9})
+    reference = reference or constructed_run(model="fem")
+    return ScenePage(scene, f"{title}.html", compare_results(scene, judged, reference), {})
+
+
+def test_the_hard_cases_table_says_whether_each_case_behaved_as_it_declares():
+    """A run flagged at 0.5 s that leaks energy only after it (its balance closed to round-off before,
+    so the bound of 1e-9 of the energy exchanged is met up to the flag, and far exceeded over the whole
+    run: 10 W x 0.5 s against 1.62 J exchanged) is as expected when the case declares "flagged", and
+    unexpected when it declares "valid"; a run that stops without a flag, or one that stays valid
+    but leaks within its span, is unexpected; only the unexpected rows are red."""
+    from comparisons.report.pages import hard_cases_html, unexpected_hard_cases
+    flagged = constructed_run(leak_from=FLAG, flag=FLAG)
+    pages = [hard_page("flagged as declared", "flagged", flagged),
+             hard_page("declared valid, flagged", "valid", flagged),
+             hard_page("stopped unflagged", "flagged", constructed_run(status="failed: Newton", until=0.8)),
+             hard_page("valid but leaking", "valid", constructed_run(leak_from=0.2))]
+    c = pages[0].comparison
+    assert c.valid_until == FLAG and c.passed
+    assert compare_results(pages[0].scene, constructed_run(leak_from=FLAG), constructed_run(model="fem")).failures
+    assert c.energy["modal"].relative < 1e-12                 # round-off, up to the flag
+    table = hard_cases_html(pages)
+    rows = table.split("<tr")[2:]                             # after the header
+    assert len(rows) == 4
+    assert rows[0].startswith(' class="pass"') and "as expected" in rows[0] and "unexpected" not in rows[0]
+    for row in rows[1:]:
+        assert row.startswith(' class="fail"') and "unexpected" in row, row
+    assert "expected valid" in rows[1] and "without leaving its validity" in rows[2] and "not met" in rows[3]
+    assert unexpected_hard_cases(pages) == ["declared valid, flagged", "stopped unflagged", "valid but leaking"]
+
+
+def test_report_hard_exits_1_on_an_unexpected_case(tmp_path, monkeypatch, capsys):
+    """The command's exit follows the table: 1, naming the case, when one is unexpected; 0 otherwise."""
+    from comparisons.cli import main
+    from comparisons.report import pipeline
+    for unexpected, code in ((("Kane's beam, zero order",), 1), ((), 0)):
+        monkeypatch.setattr(pipeline, "build", lambda *a, **k: pipeline.Report(tmp_path / "index.html", [], unexpected))
+        assert main(["report", "--hard", "--quiet", "--out", str(tmp_path / "out")]) == code
+        err = capsys.readouterr().err
+        assert ("Kane's beam, zero order" in err) == bool(unexpected)
 
 
 @pytest.mark.slow          # 5 to 9 s: in benchmarks/run_slow.sh, to keep the default test run in its budget
@@ -31,7 +100,7 @@ def test_a_looping_pendulum_tracks_its_angle_through_several_turns():
         assert theta.max() - theta.min() > 3 * 2 * np.pi
     c = compare_results(scene, modal, fem)
     assert c.row("theta_1")["max_rel"] < 0.01
-    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
+    assert c.energy["modal"].relative <= scene.acceptance["energy.judged_rel_residual"]
 
 
 @pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
@@ -40,7 +109,7 @@ def test_a_five_beam_chain_runs_valid_and_the_models_agree_on_the_inner_beams():
     assert all(r.status == "ok" and r.validity == "valid" for r in (modal, fem))
     c = compare_results(scene, modal, fem)
     assert c.row("theta_1")["max_rel"] < 0.02 and c.row("theta_2")["max_rel"] < 0.05
-    assert c.energy["modal"].relative <= scene.acceptance["energy.modal_rel_residual"]
+    assert c.energy["modal"].relative <= scene.acceptance["energy.judged_rel_residual"]
 
 
 def test_a_beam_yields_at_its_root_under_a_prescribed_spin_up():
@@ -134,7 +203,7 @@ def test_forty_dynamic_axial_modes_are_estimated_then_run_valid():
     assert 0.9 * stable_steps <= modal.stats["steps"] <= 1.5 * stable_steps
     from comparisons.metrics.energy import energy_balance_residual
     balance = energy_balance_residual(modal.t, modal.series)
-    assert balance.relative <= scene.acceptance["energy.modal_rel_residual"]
+    assert balance.relative <= scene.acceptance["energy.judged_rel_residual"]
     limit = run_model(scene, "modal", axial="quasi-static")
     for key in ("theta_1", "w_mid_1"):
         peak = np.abs(modal.series[key]).max()

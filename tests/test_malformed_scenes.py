@@ -206,6 +206,12 @@ CASES = [
     ("acceptance-nan", edit("acceptance", "w_mid_1.max_rel", math.nan), "acceptance.w_mid_1.max_rel"),
     ("acceptance-energy-metric", edit("acceptance", "energy.drift", 0.1), "acceptance.energy.drift"),
     ("acceptance-beam-2", edit("acceptance", "theta_2.max_rel", 0.1), "acceptance.theta_2.max_rel"),
+    # an energy metric under its old name and its new one at once
+    ("acceptance-alias-twice", lambda doc: doc.setdefault("acceptance", {}).update({"energy.modal_rel_residual": 1e-4,
+                                                                                   "energy.judged_rel_residual": 1e-4}),
+     "acceptance.energy.judged_rel_residual"),
+    ("scene-expect-unknown", edit("scene", "expect", "fine"), "scene.expect"),
+    ("scene-expect-number", edit("scene", "expect", 1), "scene.expect"),
 ]
 
 

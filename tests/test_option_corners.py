@@ -124,7 +124,7 @@ def _judge(scene, model, result):
         assert np.all(np.isfinite(values)), (name, "not finite in a valid run")
     if _conserves_energy(scene):
         balance = energy_balance_residual(result.t, result.series)
-        bound = scene.acceptance.get(f"energy.{model}_rel_residual", ENERGY_BOUND[model])
+        bound = scene.acceptance.get(f"energy.{'judged' if model == 'modal' else 'reference'}_rel_residual", ENERGY_BOUND[model])
         assert balance.relative <= bound, (balance.relative, bound)
     return "ok"
 

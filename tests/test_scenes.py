@@ -48,8 +48,10 @@ def test_the_scene_reference_documents_every_option_and_range():
     from fem_reference.options import documentation as fem_documentation
     from modal_model.options import documentation as modal_documentation
     from rigid_model.options import documentation as rigid_documentation
+    from comparisons.scenes.schema import expectations_documentation
     page = (Path(__file__).resolve().parent.parent / "docs" / "scenes.md").read_text()
-    for table in (modal_documentation(), fem_documentation(), rigid_documentation(), ranges_documentation()):
+    for table in (modal_documentation(), fem_documentation(), rigid_documentation(), ranges_documentation(),
+                  expectations_documentation()):
         assert table in page
 
 

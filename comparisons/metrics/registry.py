@@ -92,9 +92,9 @@ class Metric:
     on_page, in_terminal, in_study : bool
         Whether the report's metric table, ``beamval compare``'s table and a study's table
         (and so its ``--target``) show it.
-    model : str or None
-        For a balance metric, whose balance it reads: "modal" (the model judged) or "fem"
-        (the reference).
+    role : str or None
+        For a balance metric, whose balance it reads: "judged" (the result judged, whichever
+        model or imported code made it) or "reference" (what it is judged against).
     """
     name: str
     function: Callable
@@ -106,7 +106,13 @@ class Metric:
     on_page: bool = True
     in_terminal: bool = False
     in_study: bool = False
-    model: str | None = None
+    role: str | None = None
+
+    @property
+    def model(self) -> str | None:
+        """The key of the balance it reads in a comparison's ``energy`` (`compare.Comparison`),
+        which names the judged slot and the reference's after the default pair."""
+        return ENERGY_SLOTS[self.role] if self.role else None
 
     def applies(self, kind: str, static: bool) -> bool:
         """Whether it applies to a column of this kind in a static (or dynamic) analysis."""
@@ -178,19 +184,29 @@ SERIES_METRICS = (
            "s", "growth_time_model − growth_time_ref", on_page=False),
 )
 
+# whose balance a balance metric reads, by role; a comparison's ``energy`` keys the two by the
+# default pair's names whatever the models compared (compare.compare_scene)
+JUDGED, REFERENCE = "judged", "reference"
+ENERGY_SLOTS = {JUDGED: "modal", REFERENCE: "fem"}
+
 BALANCE_METRICS = (
-    Metric("modal_abs_residual", _balance("residual"), BALANCE, DYNAMIC, "modal energy residual (J)", "J",
-           "the model's max |E_total(t) − E_total(0)|, E_total summed from its parts without E_numerical",
-           on_page=False, model="modal"),
-    Metric("modal_rel_residual", _balance("relative"), BALANCE, DYNAMIC, "modal energy residual (rel.)", "-",
-           "modal_abs_residual over the energy exchanged (the change of E_grav, or of the part that changes most)",
-           on_page=False, model="modal"),
-    Metric("fem_abs_residual", _balance("residual"), BALANCE, DYNAMIC, "FE energy residual (J)", "J",
-           "the reference's, alike: without E_numerical it is the integrator's dissipation",
-           on_page=False, model="fem"),
-    Metric("fem_rel_residual", _balance("relative"), BALANCE, DYNAMIC, "FE energy residual (rel.)", "-",
-           "fem_abs_residual over the energy the reference exchanges", on_page=False, model="fem"),
+    Metric("judged_abs_residual", _balance("residual"), BALANCE, DYNAMIC, "judged energy residual (J)", "J",
+           "the judged result's max |E_total(t) − E_total(0)|, E_total summed from its parts without E_numerical "
+           "(alias: modal_abs_residual)", on_page=False, role=JUDGED),
+    Metric("judged_rel_residual", _balance("relative"), BALANCE, DYNAMIC, "judged energy residual (rel.)", "-",
+           "judged_abs_residual over the energy exchanged (the change of E_grav, or of the part that changes most) "
+           "(alias: modal_rel_residual)", on_page=False, role=JUDGED),
+    Metric("reference_abs_residual", _balance("residual"), BALANCE, DYNAMIC, "reference energy residual (J)", "J",
+           "the reference's, alike: for the FE reference, without E_numerical it is the integrator's dissipation "
+           "(alias: fem_abs_residual)", on_page=False, role=REFERENCE),
+    Metric("reference_rel_residual", _balance("relative"), BALANCE, DYNAMIC, "reference energy residual (rel.)", "-",
+           "reference_abs_residual over the energy the reference exchanges (alias: fem_rel_residual)",
+           on_page=False, role=REFERENCE),
 )
+
+# the balance metrics' names from before they were named by role, still accepted in acceptance keys
+ALIASES = {"modal_abs_residual": "judged_abs_residual", "modal_rel_residual": "judged_rel_residual",
+           "fem_abs_residual": "reference_abs_residual", "fem_rel_residual": "reference_rel_residual"}
 
 METRICS = SERIES_METRICS + BALANCE_METRICS
 PAGE_METRICS = tuple(m for m in METRICS if m.on_page)
@@ -217,6 +233,24 @@ def metric(name: str) -> Metric:
     raise KeyError(name)
 
 
+def canonical(quantity: str, metric: str) -> str:
+    """A metric's name as the registry has it: an alias of the pseudo-quantity "energy" (`ALIASES`)
+    is replaced by the name it stands for; any other name is returned as it is.
+
+    Parameters
+    ----------
+    quantity : str
+        The acceptance key's quantity.
+    metric : str
+        Its metric, as written.
+
+    Returns
+    -------
+    str
+    """
+    return ALIASES.get(metric, metric) if quantity == ENERGY_QUANTITY else metric
+
+
 def series_metrics(kind: str, static: bool) -> tuple[Metric, ...]:
     """The series metrics that apply to a column of this kind (`quantities.kind`)."""
     return tuple(m for m in SERIES_METRICS if m.applies(kind, static))
@@ -229,7 +263,8 @@ def known_metrics(quantity: str) -> tuple[str, ...]:
 
 
 _WHERE = {EVERY_COLUMN: "every quantity", OSCILLATING: "angles, angular velocities, deflections, moments",
-          PLASTIC: "plastic strains", BALANCE: f"each model's energy balance (quantity `{ENERGY_QUANTITY}`)"}
+          PLASTIC: "plastic strains",
+          BALANCE: f"the judged result's or the reference's energy balance (quantity `{ENERGY_QUANTITY}`)"}
 
 
 def _cell(text: str) -> str:

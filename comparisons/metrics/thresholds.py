@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from ..quantities import ENERGY_QUANTITY, split_acceptance_key
-from .registry import known_metrics
+from .registry import ALIASES, canonical, known_metrics
 
 
 def acceptance_problem(key: str, quantities) -> str | None:
@@ -14,7 +14,8 @@ def acceptance_problem(key: str, quantities) -> str | None:
     Parameters
     ----------
     key : str
-        "<quantity>.<metric>", e.g. "w_mid_1.max_rel" or "energy.modal_rel_residual".
+        "<quantity>.<metric>", e.g. "w_mid_1.max_rel" or "energy.judged_rel_residual" (or an
+        old name of an energy metric, `registry.ALIASES`).
     quantities : sequence of str
         The columns the scene compares.
 
@@ -29,8 +30,9 @@ def acceptance_problem(key: str, quantities) -> str | None:
         return f"{e}; write for example \"w_mid_1.max_rel\" = 0.1"
     known = known_metrics(quantity)
     if quantity == ENERGY_QUANTITY:
-        if metric not in known:
-            return f"unknown energy metric {metric!r}; choose one of {', '.join(known)}"
+        if canonical(quantity, metric) not in known:
+            return (f"unknown energy metric {metric!r}; choose one of {', '.join(known)} (the old names "
+                    f"{', '.join(ALIASES)} are accepted for them)")
         return None
     if quantity not in quantities:
         return (f"unknown quantity {quantity!r}; write \"<quantity>.<metric>\" with a quantity among "
@@ -44,7 +46,8 @@ def check_thresholds(rows: list[dict], thresholds: dict) -> list[dict]:
     """The acceptance limits that are not met.
 
     A threshold key is "<quantity>.<metric>" (split at the last dot, so quantity names with
-    dots, like w_at_0.25_1, work), e.g. {"w_mid_1.max_rel": 0.1}. Each limit is an upper bound
+    dots, like w_at_0.25_1, work), e.g. {"w_mid_1.max_rel": 0.1}; an energy metric may be given
+    by its old name (`registry.ALIASES`), and its failure names the metric as the registry does. Each limit is an upper bound
     on |value|: it is met iff |value| <= limit (so a signed metric such as peak_time_shift or
     freq_diff_hz is bounded in magnitude).
 
@@ -71,6 +74,7 @@ def check_thresholds(rows: list[dict], thresholds: dict) -> list[dict]:
             failures.append({"quantity": key, "metric": None, "value": None, "limit": float(limit),
                              "reason": str(e)})
             continue
+        metric = canonical(quantity, metric)
         failure = {"quantity": quantity, "metric": metric, "value": None, "limit": float(limit)}
         known = known_metrics(quantity)
         if metric not in known:

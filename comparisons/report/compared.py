@@ -6,7 +6,9 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .. import registry
 from ..metrics.compare import Comparison, compare_scene
+from ..metrics.spans import beyond, valid_part, valid_until
 from ..runs.results import Result
 from ..scenes.reader import Scene
 
@@ -32,7 +34,8 @@ class ComparedResults(Comparison):
 
 
 def compare_results(scene: Scene, judged: Result, reference: Result) -> ComparedResults:
-    """`metrics.compare.compare_scene` of two results that the caller has read.
+    """`metrics.compare.compare_scene` of two results that the caller has read, over the span
+    where both are valid (`metrics.spans`).
 
     Parameters
     ----------
@@ -45,16 +48,54 @@ def compare_results(scene: Scene, judged: Result, reference: Result) -> Compared
     -------
     ComparedResults
     """
-    times = [t for t in (judged.invalid_from, reference.invalid_from) if t is not None]
-    until = min(times) if times else None
-    cmp = compare_scene(scene, *_valid_part(judged, until), *_valid_part(reference, until))
+    until = valid_until(judged, reference)
+    cmp = compare_scene(scene, *valid_part(judged, until), *valid_part(reference, until))
     return ComparedResults(**{f.name: getattr(cmp, f.name) for f in fields(cmp)}, judged=judged, reference=reference,
                            valid_until=until)
 
 
-def _valid_part(result: Result, until: float | None) -> tuple:
-    """(t, series) up to ``until`` (all of them where it is None)."""
-    if until is None:
-        return result.t, result.series
-    keep = np.asarray(result.t) <= until
-    return np.asarray(result.t)[keep], {k: np.asarray(v)[keep] for k, v in result.series.items()}
+def judged_span(c: ComparedResults) -> str:
+    """Over which span the metrics were taken, in words, for a metric table."""
+    static = c.scene.analysis.static
+    unit = "" if static else " s"
+    var = "step fraction" if static else "t"
+    ends = [float(r.t[-1]) for r in (c.judged, c.reference) if len(r.t)]
+    end = min(ends) if ends else 0.0
+    if c.valid_until is None:
+        return f"over {var} from 0 to {end:.4g}{unit}, the whole common run"
+    who = [title for title, r in _titled(c) if r.violation is not None and float(r.violation["t"]) == c.valid_until]
+    return (f"over {var} from 0 to {min(c.valid_until, end):.4g}{unit} only, where the "
+            f"{' and the '.join(who) or 'first run'} left its validity (of {end:.4g}{unit} run)")
+
+
+def beyond_validity(c: ComparedResults) -> list[str]:
+    """What each run does after the judged span, in sentences that say it is not judged: "beyond
+    validity: ..."; empty where both stayed valid."""
+    if c.valid_until is None:
+        return []
+    static = c.scene.analysis.static
+    unit = "" if static else " s"
+    var = "step fraction" if static else "t"
+    out = []
+    for title, r in _titled(c):
+        b = beyond(r, c.valid_until, c.columns)
+        if b is None:
+            out.append(f"Beyond validity ({var} > {c.valid_until:.4g}{unit}): the {title} computed nothing further.")
+            continue
+        text = f"Beyond validity ({var} > {b['from']:.4g}{unit} to {b['to']:.4g}{unit}), not judged: "
+        if b["column"] is None:
+            text += f"the {title}'s series are not finite."
+        else:
+            growth = ("grows from zero" if not np.isfinite(b["ratio"]) else f"reaches {b['ratio']:.3g} times its "
+                      f"largest |value| up to there")
+            text += f"the {title}'s {b['column']} {growth} (|{b['column']}| up to {b['peak']:.3g})"
+            text += (f"; its series are not finite from {var} = {b['nonfinite_from']:.4g}{unit}."
+                     if b["nonfinite_from"] is not None else ".")
+        out.append(text)
+    return out
+
+
+def _titled(c: ComparedResults) -> list[tuple[str, object]]:
+    """(how a page names it, the run) of the judged run and the reference, in that order."""
+    return [(registry.title(getattr(r, "model", None) or default), r)
+            for default, r in zip(registry.compared_pair(), (c.judged, c.reference))]

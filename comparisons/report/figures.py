@@ -127,14 +127,26 @@ def load_deflection(curves: dict, title: str) -> bytes:
     return _png(fig)
 
 
-def energy_balance(curves: dict) -> bytes:
-    """Each model's E_total(t) - E_total(0), the balance residual, on one axis."""
+def _shade_beyond(ax, invalid_from: float | None, curves) -> None:
+    """After ``invalid_from`` (a model left its validity) shaded, and the y-axis fitted to the
+    samples before it; ``curves`` are the (t, x) drawn."""
+    ends = [np.max(t) for t, x in curves if x is not None and len(t)]
+    if invalid_from is None or not ends or invalid_from >= max(ends):
+        return
+    ax.axvspan(invalid_from, max(ends), color="tab:orange", alpha=0.15, lw=0, label="beyond a model's validity")
+    _scale_to_valid(ax, invalid_from, curves)
+
+
+def energy_balance(curves: dict, invalid_from: float | None = None) -> bytes:
+    """Each model's E_total(t) - E_total(0), the balance residual, on one axis; after
+    ``invalid_from`` shaded, the axis fitted to what comes before."""
     fig, ax = _axes(2.4)
     styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
     for name, (t, r) in curves.items():
         st = dict(styles.get(name, {}))
         st["label"] = name
         ax.plot(t, r, **st)
+    _shade_beyond(ax, invalid_from, list(curves.values()))
     ax.axhline(0.0, color="grey", lw=0.5)
     ax.set(xlabel="t (s)", ylabel="J", title="energy balance residual E_total(t) - E_total(0)")
     ax.grid(alpha=0.3)
@@ -142,12 +154,16 @@ def energy_balance(curves: dict) -> bytes:
     return _png(fig)
 
 
-def energies(t, series: dict, title: str) -> bytes:
-    """The energy terms of one model, to see where the energy goes."""
+def energies(t, series: dict, title: str, invalid_from: float | None = None) -> bytes:
+    """The energy terms of one model, to see where the energy goes; after ``invalid_from``
+    shaded, the axis fitted to what comes before."""
     fig, ax = _axes(2.6)
+    drawn = []
     for k in ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_total"):
         if k in series:
             ax.plot(t, series[k], lw=1.0, label=k)
+            drawn.append((t, series[k]))
+    _shade_beyond(ax, invalid_from, drawn)
     ax.set(xlabel="t (s)", ylabel="J", title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8, ncol=5)

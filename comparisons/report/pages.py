@@ -14,9 +14,11 @@ from ..metrics import compare, registry
 from ..metrics.grids import on_common_grid
 from ..quantities import split_acceptance_key
 from ..scenes.reader import Scene
+from ..scenes.schema import EXPECTATIONS
 from . import figures
 from .claims import PAIRS, run_of
-from .compared import ComparedResults
+from .compared import ComparedResults, beyond_validity, judged_span
+from .outcomes import outcome_of
 from ..registry import compared_pair
 
 JUDGED, REFERENCE = compared_pair()      # the model judged, and its reference
@@ -48,6 +50,16 @@ def scene_html(page: ScenePage, data: Path) -> str:
     c = page.comparison
     parts.append(_status(c))
     parts.append("<h2>Findings</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>' for f in findings(c)))
+    beyond = beyond_validity(c)
+    if beyond:
+        parts.append("<h2>Beyond validity</h2><p>What follows the first validity flag is outside what that model "
+                     "represents: no metric, finding or bound reads it, and the figures shade it.</p>"
+                     + "".join(f'<p class="warn">{html.esc(b)}</p>' for b in beyond))
+    if s.expect:
+        o = outcome_of(s, c)
+        parts.append(f'<p class="{"pass" if o.as_expected else "fail"}">Declared outcome: {html.esc(s.expect)} '
+                     f'({html.esc(EXPECTATIONS[s.expect])}); {"as expected" if o.as_expected else "unexpected"}: '
+                     f"{html.esc(o.why)}.</p>")
     parts.append("<h2>Acceptance</h2>" + _acceptance_html(c))
     parts.append("<h2>Metrics (modal model against the FE reference)</h2>" + _metrics_html(c))
     if page.beside:
@@ -88,9 +100,10 @@ def _pct(x) -> str:
 
 
 def findings(c: ComparedResults) -> list[str]:
-    """Plain sentences: how far the modal model is from the reference, and where it is not close."""
+    """Plain sentences: how far the modal model is from the reference, and where it is not close,
+    over the span where both are valid (what follows is `compared.beyond_validity`'s)."""
     n = len(c.scene.beams)
-    out = []
+    out = [f"Judged {judged_span(c)}."] if c.valid_until is not None else []
     for r in c.rows:
         name, _ = label(r["quantity"], n)
         if r.get("max_rel") is None or not np.isfinite(r["max_rel"]):
@@ -178,10 +191,10 @@ def _metrics_html(c: ComparedResults) -> str:
     note = ("<p>err = modal − FE on the common grid; peak = the FE series' largest |value|; means are time "
             "means; decay = amplitude in the last quarter of the run over that in the first; f = dominant "
             "frequency.</p>")
-    if c.valid_until is not None:
-        note += (f"<p>Over t ≤ {c.valid_until:.4g} s only: a model left its validity there (see above), and "
-                 "what follows is outside what it represents; the figures shade it.</p>")
-    return html.table(["quantity"] + [m.header for m in registry.PAGE_METRICS], rows) + note
+    span = f"<p>Taken {html.esc(judged_span(c))}" + (
+        "; what follows is outside what that model represents (Beyond validity, above), and the figures shade "
+        "it.</p>" if c.valid_until is not None else ".</p>")
+    return span + html.table(["quantity"] + [m.header for m in registry.PAGE_METRICS], rows) + note
 
 
 def _load_paths(c: ComparedResults) -> str:
@@ -199,8 +212,7 @@ def _load_paths(c: ComparedResults) -> str:
 
 def _invalid_from(c: ComparedResults) -> float | None:
     """The first instant at which either model left its validity, or None."""
-    times = [t for t in (c.judged.invalid_from, c.reference.invalid_from) if t is not None]
-    return min(times) if times else None
+    return c.valid_until
 
 
 def _hub_frame_tips(c: ComparedResults) -> str:
@@ -249,7 +261,7 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
         out.append(html.image(figures.overlay(
             c.reference.t, compare.outer_angular_acceleration(c.reference.t, c.reference.series), c.judged.t,
             compare.outer_angular_acceleration(c.judged.t, c.judged.series),
-            title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES),
+            title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES, invalid_from=_invalid_from(c)),
             f"alpha_{n}: modal and FE", "vertical lines: t = 0.6 s and 0.91 s, named by the paper"))
     return "".join(out)
 
@@ -257,9 +269,10 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
 def _energy_html(c: ComparedResults) -> str:
     curves = {model_title(m): (r.t, r.series["E_total"] - r.series["E_total"][0])
               for m, r in ((REFERENCE, c.reference), (JUDGED, c.judged))}
-    out = [html.image(figures.energy_balance(curves), "energy balance residuals")]
+    out = [html.image(figures.energy_balance(curves, invalid_from=_invalid_from(c)), "energy balance residuals")]
     for m, r in ((REFERENCE, c.reference), (JUDGED, c.judged)):
-        out.append(html.image(figures.energies(r.t, r.series, f"energies, {model_title(m)}"), f"energies {m}"))
+        out.append(html.image(figures.energies(r.t, r.series, f"energies, {model_title(m)}", invalid_from=_invalid_from(c)),
+                              f"energies {m}"))
     return "".join(out)
 
 
@@ -315,6 +328,8 @@ def index_findings(pages: list[ScenePage]) -> list[str]:
         far = sorted((r for r in rows if r["max_rel"] > 0.1), key=lambda r: -r["max_rel"])
         close = [r for r in rows if r["max_rel"] <= 0.02]
         text = f"{p.scene.title}: "
+        if c.valid_until is not None:
+            text += f"(judged {judged_span(c)}) "
         if far:
             text += "the modal model departs from the reference on " + ", ".join(
                 f"{label(r['quantity'], n)[0]} ({_pct(r['max_rel'])} of peak)" for r in far) + ". "
@@ -344,13 +359,17 @@ def _pair_figures(pages: list[ScenePage]) -> str:
 
 
 def hard_cases_html(pages: list[ScenePage]) -> str:
-    """Each hard case: each model's status and validity, and its residual bounds (the scene's energy
-    acceptance keys) against what was measured."""
+    """Each hard case: each model's status and validity, its residual bounds (the scene's energy
+    acceptance keys, judged up to the first validity flag) against what was measured, and its
+    outcome against the one it declares: "as expected" or, in red, "unexpected"."""
     rows, classes = [], []
     for p in pages:
         c = p.comparison
+        o = outcome_of(p.scene, c, p.problem)
+        verdict = "as expected" if o.as_expected else "unexpected"
         if c is None:
-            rows.append([html.link(p.file, p.scene.title), "failed", p.problem, "", "", ""])
+            rows.append([html.link(p.file, p.scene.title), "failed", p.problem, "", p.scene.expect or "not declared",
+                         f"{verdict}: {o.why}"])
             classes.append("fail")
             continue
         runs = [f"{r.status}; {r.validity}" for r in (c.judged, c.reference)]
@@ -361,13 +380,19 @@ def hard_cases_html(pages: list[ScenePage]) -> str:
             if q == "energy":
                 value = lookup.get("energy", {}).get(m)
                 bounds.append(f"{m} {value:.3g} ≤ {limit:.3g}" if value is not None else f"{m}: not computed")
-        met = c.passed and all(r.status == "ok" for r in (c.judged, c.reference))
+        if bounds and c.valid_until is not None:
+            bounds.append(f"up to {c.valid_until:.4g}")
         rows.append([html.link(p.file, p.scene.title), runs[0], runs[1], "; ".join(bounds) or "none stated",
-                     "met" if met else "not met", "valid" if all(r.validity == "valid" for r in (c.judged, c.reference))
-                     else "flagged"])
-        classes.append("pass" if met else "fail")
-    return html.table(["case", "modal: status; validity", "FE: status; validity", "residual bounds",
-                       "bounds", "validity"], rows, classes, text_columns=6)
+                     p.scene.expect or "not declared", f"{verdict}: {o.why}"])
+        classes.append("pass" if o.as_expected else "fail")
+    return html.table(["case", f"{model_title(JUDGED)}: status; validity", f"{model_title(REFERENCE)}: status; validity",
+                       "residual bounds", "declared outcome", "outcome"], rows, classes, text_columns=6)
+
+
+def unexpected_hard_cases(pages: list[ScenePage]) -> list[str]:
+    """The titles of the hard cases whose outcome is not the one they declare."""
+    return [p.scene.title for p in pages if Path(p.scene.path).parent.name == "hard"
+            and not outcome_of(p.scene, p.comparison, p.problem).as_expected]
 
 
 def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy: str = "") -> str:
@@ -376,8 +401,11 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy
              "the metric table, the runs and the scene file.</p>"]
     hard = [p for p in pages if Path(p.scene.path).parent.name == "hard"]
     if hard:
-        parts.append("<h2>Hard cases</h2><p>Each scene's comment says what must hold and why; a model that leaves "
-                     "its validity says when, and its page shades what follows.</p>" + hard_cases_html(hard))
+        parts.append("<h2>Hard cases</h2><p>Each scene's comment says what must hold and why, and its "
+                     "<code>[scene] expect</code> declares the outcome: it stays valid and meets its bounds, or it is "
+                     "flagged before it fails and meets them up to the flag. A model that leaves its validity says "
+                     "when, and its page shades what follows. Only an outcome other than the declared one is "
+                     "unexpected.</p>" + hard_cases_html(hard))
     parts.append("<h2>Scenes</h2>")
     rows, classes = [], []
     for p in pages:

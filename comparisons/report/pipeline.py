@@ -32,7 +32,7 @@ from .claims import paper_claims
 from .compared import compare_results
 from .. import html_pages as html
 from ..registry import title as model_title
-from .pages import ScenePage, index_html, scene_html
+from .pages import ScenePage, index_html, scene_html, unexpected_hard_cases
 
 JUDGED, REFERENCE = registry.compared_pair()
 MODELS = (REFERENCE, JUDGED) + registry.BESIDE        # run on every scene: the pair, and the models beside it
@@ -55,6 +55,7 @@ class ReportError(ValueError):
 class Report:
     index: Path
     failed: list[str]           # titles of the scenes whose runs, comparison or page failed
+    unexpected: tuple = ()      # titles of the hard cases whose outcome is not the one they declare
 
 
 def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False,
@@ -101,7 +102,8 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
               file=sys.stderr)
         raise
     _replace_folder(final, staging)
-    return Report(final / "index.html", [p.scene.title for p in pages if p.comparison is None])
+    return Report(final / "index.html", [p.scene.title for p in pages if p.comparison is None],
+                  tuple(unexpected_hard_cases(pages)))
 
 
 def _replace_folder(final: Path, fresh: Path):

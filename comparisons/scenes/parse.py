@@ -15,7 +15,7 @@ from typing import NamedTuple
 from .. import registry
 from .catalogue import bundled_scenes, scene_file
 from .checks import Checker
-from .schema import (BEAM_KEYS, JOINT_KEYS, LOAD_KEYS, MATERIALS, MAX_PICTURES, MAX_PROBES, ROTATION_KEYS,
+from .schema import (BEAM_KEYS, EXPECTATIONS, JOINT_KEYS, LOAD_KEYS, MATERIALS, MAX_PICTURES, MAX_PROBES, ROTATION_KEYS,
                      SCENE_KEYS, TOP_KEYS, Analysis, BeamSpec, JointSpec, LoadSpec, Scene, SceneError)
 from .sections import (acceptance_limits, analysis_settings, checked_options, model_sections,
                        output_sample_count)
@@ -95,7 +95,7 @@ def parse_scene(text: str, path="<scene>") -> Scene:
     scene = Scene(picture_times=pictures, analysis=analysis, path=str(path), text=text, title=header.title,
                   duration=header.duration, output_interval=header.output_interval, gravity=header.gravity,
                   beams=tuple(beams), joints=tuple(joints), loads=tuple(loads), probes=probes,
-                  model_options=sections, acceptance=acceptance)
+                  model_options=sections, acceptance=acceptance, expect=header.expect)
     # a model checks its options against the scene they belong to, so only once the scene is whole
     checked = {name: checked_options(scene, name, {}, path) for name in sections}
     return replace(scene, model_options=checked)
@@ -115,6 +115,7 @@ class _Header(NamedTuple):
     duration: float
     output_interval: float
     gravity: tuple
+    expect: str | None
 
 
 def _scene_header(check: Checker, table, analysis: Analysis, path) -> _Header:
@@ -133,7 +134,8 @@ def _scene_header(check: Checker, table, analysis: Analysis, path) -> _Header:
         output_sample_count(check, duration, interval)       # a check only: the scene keeps the interval
     gravity = check.vector(head.get("gravity", SCENE_KEYS["gravity"]), "scene.gravity", "scene.gravity")
     title = check.name(head.get("title", path if isinstance(path, str) else Path(path).stem), "scene.title")
-    return _Header(title, duration, interval, gravity)
+    expect = check.string(head["expect"], "scene.expect", tuple(EXPECTATIONS)) if "expect" in head else None
+    return _Header(title, duration, interval, gravity, expect)
 
 
 def _beams(check: Checker, tables) -> list[BeamSpec]:

@@ -98,6 +98,7 @@ class Scene:
     acceptance: dict
     picture_times: tuple = ()
     analysis: Analysis = Analysis()
+    expect: str | None = None    # the outcome the scene declares (EXPECTATIONS), None where it declares none
 
     @property
     def name(self) -> str:
@@ -119,7 +120,14 @@ ANALYSES = ("dynamic", "static")
 CONTROL_KEYS = {"beam", "end", "component", "value"}
 CONTROL_COMPONENTS = ("x", "y", "theta")
 MAX_LOAD_STEPS = 10_000
-SCENE_KEYS = {"title": "", "duration": None, "output_interval": None, "gravity": [0.0, -9.81]}
+SCENE_KEYS = {"title": "", "duration": None, "output_interval": None, "gravity": [0.0, -9.81], "expect": ""}
+# the outcomes a scene may declare as its own ([scene] expect); every hard case declares one, and
+# ``beamval report`` shows each case's outcome as expected or unexpected against it
+EXPECTATIONS = {
+    "valid": "both models run to the end and stay valid, and every [acceptance] bound is met",
+    "flagged": "a model leaves its validity (a stated limit exceeded, or a failure), and says so before any run "
+               "stops; every [acceptance] bound is met up to the first flag, the span the metrics judge",
+}
 BEAM_KEYS = {"name": None, "length": None, "width": None, "height": None, "youngs_modulus": None, "density": None,
              "material": "elastic", "yield_stress": None, "hardening_modulus": 0.0, "initial_angle": 0.0,
              "initial_angular_velocity": 0.0}
@@ -184,6 +192,19 @@ MAX_PROBES = 20
 MAX_SAMPLES = 10**8
 MAX_PICTURES = 50
 MAX_NAME_LENGTH = 200
+
+
+def expectations_documentation() -> str:
+    """A Markdown table of the outcomes ``[scene] expect`` may declare, for docs/scenes.md.
+
+    Returns
+    -------
+    str
+        One row per value of ``EXPECTATIONS``, in its order.
+    """
+    rows = ["| `expect` | the case is as expected when |", "|---|---|"]
+    rows += [f'| `"{value}"` | {meaning} |' for value, meaning in EXPECTATIONS.items()]
+    return "\n".join(rows)
 
 
 def ranges_documentation() -> str:

@@ -7,17 +7,21 @@ check options given on the command line the way a file's are.
 from __future__ import annotations
 
 from .. import registry
+from ..metrics.registry import canonical
 from ..metrics.thresholds import acceptance_problem
-from ..quantities import ENERGY_QUANTITY, beam_columns
+from ..quantities import ENERGY_QUANTITY, beam_columns, split_acceptance_key
 from .checks import Checker
 from .schema import (ANALYSES, ANALYSIS_KEYS, CONTROL_COMPONENTS, CONTROL_KEYS, MAX_LOAD_STEPS, MAX_SAMPLES,
                      TOP_KEYS, Analysis, Scene, SceneError)
 
 
 def acceptance_limits(check: Checker, table, beams, probes, static) -> dict:
-    """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the modal model against
+    """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the judged result against
     the reference, e.g. ``"w_mid_1.max_rel" = 0.1`` or ``"w_at_0.25_1.max_rel" = 0.1`` for a
-    probe; ``"energy.modal_rel_residual"`` bounds a model's own energy-balance residual.
+    probe; ``"energy.judged_rel_residual"`` and ``"energy.reference_rel_residual"`` bound the
+    judged result's and the reference's own energy-balance residuals. The old names of those
+    metrics (``energy.modal_rel_residual``, ``energy.fem_rel_residual`` and the ``abs`` ones,
+    `metrics.registry.ALIASES`) are read as the names they stand for.
 
     Parameters
     ----------
@@ -35,7 +39,7 @@ def acceptance_limits(check: Checker, table, beams, probes, static) -> dict:
     Returns
     -------
     dict
-        Each key -> its limit, as a float.
+        Each key, under the registry's name of its metric -> its limit, as a float.
     """
     check.table(table, "acceptance", set(table))
     quantities = [c for i, b in enumerate(beams, start=1)
@@ -48,7 +52,12 @@ def acceptance_limits(check: Checker, table, beams, probes, static) -> dict:
             check.fail(where, problem)
         if static and key.startswith(ENERGY_QUANTITY + "."):
             check.fail(where, "a static analysis has no energy balance to bound; remove it")
-        out[key] = check.number(limit, where, "acceptance")
+        quantity, metric = split_acceptance_key(key)
+        named = f"{quantity}.{canonical(quantity, metric)}"
+        if named in out:
+            given = next(k for k in table if k != key and f"{quantity}.{canonical(*split_acceptance_key(k))}" == named)
+            check.fail(where, f"bounds the same metric as acceptance.{given} ({named}); give it once")
+        out[named] = check.number(limit, where, "acceptance")
     return out
 
 

@@ -20,6 +20,7 @@ from .. import html_pages as html  # noqa: E402
 from .. import registry  # noqa: E402
 from ..chart_style import FE_STYLE, MODAL_STYLE, label  # noqa: E402
 from ..metrics.compare import compare_scene  # noqa: E402
+from ..metrics.spans import valid_part, valid_until  # noqa: E402
 from ..runs.results import read_result  # noqa: E402
 from .design import Point  # noqa: E402
 from .study import PARETO_METRIC, TARGETS, Study, finite  # noqa: E402
@@ -56,23 +57,32 @@ def _png(fig) -> bytes:
 
 
 def cost_chart(study: Study, quantity: str) -> bytes:
+    """Error against wall time on one quantity: every model's points, each model's Pareto front
+    with its points named, the targets, and the reference's own error (its floor), within the axes."""
     col = f"{quantity}.{PARETO_METRIC}"
     fig, ax = plt.subplots(figsize=(7.0, 3.2), layout="constrained")
+    shown = []
     for model in models_in(study):
         rows = [r for r in study.rows if r["model"] == model and finite(r.get(col)) and r[col] > 0]
         if not rows:
             continue
+        shown += [r[col] for r in rows]
         ax.scatter([r["wall_s"] for r in rows], [r[col] for r in rows], s=18, color=colour(model),
                    label=f"{model} points", zorder=3)
         front = sorted((r for r in rows if r.get(f"pareto.{quantity}")), key=lambda r: r["wall_s"])
         if front:
             ax.plot([r["wall_s"] for r in front], [r[col] for r in front], color=colour(model), lw=0.8,
                     ls="--", label=f"{model} Pareto front")
+            for r in front:
+                ax.annotate(point_name(r), (r["wall_s"], r[col]), textcoords="offset points", xytext=(4, 4),
+                            fontsize=6, color=colour(model))
     floor = study.floor.get(quantity)
     if floor and floor > 0:
-        ax.axhline(floor, color="grey", lw=0.8, ls=":", label="reference's own error (floor)")
+        ax.axhline(floor, color="grey", lw=1.0, ls=":", label=f"reference's own error (floor) {floor:.2g}")
+        shown.append(floor)
     for t in TARGETS:
         ax.axhline(t, color="tab:blue", lw=0.4, alpha=0.5)
+    _fit_log_axis(ax, shown)
     ax.set(xscale="log", yscale="log", xlabel="wall time (s)", ylabel=f"{PARETO_METRIC} against the reference",
            title=f"{label(quantity, len(study.scene.beams))[0]}: error against cost")
     ax.grid(alpha=0.3, which="both")
@@ -80,8 +90,23 @@ def cost_chart(study: Study, quantity: str) -> bytes:
     return _png(fig)
 
 
+def point_name(row: dict) -> str:
+    """A point's label without its model ("transverse_modes = 6"), as the charts name it."""
+    return row["label"].partition(": ")[2] or row["label"]
+
+
+def _fit_log_axis(ax, values) -> None:
+    """A log y-axis spanning every value drawn (points and the floor alike), with a margin: a
+    horizontal line does not widen matplotlib's limits on its own, so a floor below the points
+    would fall outside the axes."""
+    values = [v for v in values if finite(v) and v > 0]
+    if values:
+        ax.set_ylim(min(values) / 2, max(values) * 2)
+
+
 def factor_chart(study: Study, option: str, quantities) -> bytes | None:
-    """Error against one swept modal option, over the points that differ from the scene only in it."""
+    """Error against one swept modal option, over the points that differ from the scene only in it;
+    each quantity's floor (the reference's own error) as a dotted line of its colour, within the axes."""
     rows = [r for r in study.rows if r["model"] == JUDGED and option in r
             and sum(k in r for k in SWEPT_OPTIONS) == 1]
     if len(rows) < 2:
@@ -91,12 +116,19 @@ def factor_chart(study: Study, option: str, quantities) -> bytes | None:
     rows.sort(key=lambda r: position(r[option]))
     fig, ax = plt.subplots(figsize=(7.0, 3.0), layout="constrained")
     x = [position(r[option]) for r in rows]
+    shown = []
     for q in quantities:
         y = [r.get(f"{q}.{PARETO_METRIC}") for r in rows]
-        ax.plot(x, [v if finite(v) and v > 0 else np.nan for v in y], marker="o", ms=3, lw=1.0,
-                label=label(q, len(study.scene.beams))[0])
+        name = label(q, len(study.scene.beams))[0]
+        line, = ax.plot(x, [v if finite(v) and v > 0 else np.nan for v in y], marker="o", ms=3, lw=1.0, label=name)
+        shown += y
+        floor = study.floor.get(q)
+        if floor and floor > 0:
+            ax.axhline(floor, color=line.get_color(), lw=0.8, ls=":", label=f"floor, {name}")
+            shown.append(floor)
+    _fit_log_axis(ax, shown)
     ax.set(xlabel=option + (" (cells n1 x n2)" if option == "grid" else ""), ylabel=PARETO_METRIC, yscale="log",
-           title=f"error against {option}")
+           title=f"error against {option} (dotted: the reference's own error)")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     return _png(fig)
@@ -130,8 +162,9 @@ def convergence_table(study: Study) -> str:
     results = [read_result(study.paths[p]) for p in fem]
     changes = {q: [] for q in main_quantities(study)}
     for coarse, fine in zip(results, results[1:]):
-        rows = {r["quantity"]: r for r in compare_scene(study.scene, coarse.t, coarse.series, fine.t,
-                                                          fine.series).rows}
+        until = valid_until(coarse, fine)
+        rows = {r["quantity"]: r for r in compare_scene(study.scene, *valid_part(coarse, until),
+                                                          *valid_part(fine, until)).rows}
         for q in changes:
             changes[q].append(rows[q][PARETO_METRIC] if q in rows else math.nan)
     out_rows = []
@@ -188,6 +221,12 @@ def figure_6(study: Study, results: dict) -> str:
     return "<h2>1 against 3 transverse modes</h2>" + html.image(_png(fig), "figure 6")
 
 
+def _span(row: dict) -> str:
+    """Over which span a point was judged, for the table of every point."""
+    until = row.get("judged_until")
+    return "the whole run" if until is None else f"t ≤ {until:.4g} s (a run left its validity)"
+
+
 def page(study: Study, figure6_results: dict | None = None) -> str:
     s = study.scene
     parts = [f"<h1>What accuracy costs: {html.esc(s.title)}</h1>",
@@ -211,9 +250,13 @@ def page(study: Study, figure6_results: dict | None = None) -> str:
     parts.append("<h2>The FE levels' convergence</h2>" + convergence_table(study))
     if figure6_results:
         parts.append(figure_6(study, figure6_results))
-    table_rows = [[r["label"], r["status"], r["wall_s"]] + [r.get(f"{q}.{PARETO_METRIC}") for q in main_quantities(study)]
+    table_rows = [[r["label"], r["status"], _span(r), r["wall_s"]]
+                  + [r.get(f"{q}.{PARETO_METRIC}") for q in main_quantities(study)]
                   + ["yes" if r["pareto"] else ""] for r in study.rows]
-    parts.append("<h2>Every point</h2>" + html.table(
-        ["configuration", "status", "wall (s)"] + [f"{q} {PARETO_METRIC}" for q in main_quantities(study)] + ["Pareto"],
-        table_rows, text_columns=2))
+    shortened = sum(r.get("judged_until") is not None for r in study.rows)
+    parts.append("<h2>Every point</h2>" + (
+        f"<p>{shortened} point(s) judged up to where a run left its validity only (study.csv: judged_until); "
+        "what follows is outside what that model represents.</p>" if shortened else "") + html.table(
+        ["configuration", "status", "judged over", "wall (s)"] + [f"{q} {PARETO_METRIC}" for q in main_quantities(study)]
+        + ["Pareto"], table_rows, text_columns=3))
     return html.page(f"Study: {s.title}", "\n".join(parts))

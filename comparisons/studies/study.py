@@ -16,6 +16,7 @@ from pathlib import Path
 from .. import registry
 from ..metrics.compare import compare_scene
 from ..metrics.registry import STUDY_METRICS, names
+from ..metrics.spans import valid_part, valid_until
 from ..runs import folders
 from ..runs.parallel import Task, cost, run_tasks
 from ..runs.provenance import check_against_scene
@@ -133,17 +134,21 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
                   paths={"reference": Path(reference_file) if reference_file else place(reference)})
     if floor_point is not None and floor_point not in broken:
         fine = read_result(place(floor_point))
-        floor_rows = compare_scene(scene, ref.t, ref.series, fine.t, fine.series).rows
+        until = valid_until(ref, fine)
+        floor_rows = compare_scene(scene, *valid_part(ref, until), *valid_part(fine, until)).rows
         study.floor = {r["quantity"]: r[PARETO_METRIC] for r in floor_rows}
     for p in points:
         if p in broken:
             continue
         res = read_result(place(p))
         study.paths[p] = place(p)
-        cmp = compare_scene(scene, res.t, res.series, ref.t, ref.series)
+        # judged where both are valid only, as compare and the report judge (metrics/spans.py)
+        until = valid_until(res, ref)
+        cmp = compare_scene(scene, *valid_part(res, until), *valid_part(ref, until))
         if not study.quantities:
             study.quantities = [r["quantity"] for r in cmp.rows]
         row = {"model": p.model, **{k: v for k, v in p.overrides}, "label": p.label, "status": res.status,
+               "judged_until": until,
                "wall_s": float(res.stats.get("wall_time", math.nan)),
                "estimated_wall_s": _estimated_wall(scene, p, res), "steps": res.stats.get("steps"),
                "rhs_evaluations": res.stats.get("rhs_evaluations"),
@@ -186,11 +191,12 @@ def mark_pareto(study: Study):
 
 
 def columns(study: Study) -> list[str]:
-    swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "wall_s", "estimated_wall_s",
-                                                        "steps", "rhs_evaluations", "newton_iterations", "pareto"}
+    swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "judged_until", "wall_s",
+                                                        "estimated_wall_s", "steps", "rhs_evaluations",
+                                                        "newton_iterations", "pareto"}
                    - {f"{q}.{m}" for q in study.quantities for m in METRICS} - {f"pareto.{q}" for q in study.quantities})
-    return (["model"] + swept + ["label", "status", "wall_s", "estimated_wall_s", "steps", "rhs_evaluations",
-                                 "newton_iterations"]
+    return (["model"] + swept + ["label", "status", "judged_until", "wall_s", "estimated_wall_s", "steps",
+                                 "rhs_evaluations", "newton_iterations"]
             + [f"{q}.{m}" for q in study.quantities for m in METRICS] + ["pareto"]
             + [f"pareto.{q}" for q in study.quantities])
 
