@@ -10,7 +10,9 @@ What is public, per entry of ``PUBLIC``:
 - otherwise every module-level function and class defined in the module, or in the package's
   modules, whose name and module names do not start with an underscore;
 - and, for every public class, the public methods, class and static methods and properties
-  defined in the class itself (inherited ones are judged where they are defined).
+  defined in the class itself (inherited ones are judged where they are defined). An override
+  without a docstring of its own (a model adapter's ``run``) shows its base's, as autodoc does
+  (``autodoc_inherit_docstrings``), and is judged there: the protocol is documented once.
 
 Numba-compiled kernels (``@njit`` dispatchers) are internal: they are the compiled inner loops of
 the public functions, called with arrays laid out for them, and are not found by the module walk
@@ -33,7 +35,8 @@ PUBLIC = ["fem_reference", "rigid_model",
           "comparisons.chart_style", "comparisons.html_pages", "comparisons.registry",
           "comparisons.metrics.energy", "comparisons.metrics.errors", "comparisons.metrics.events",
           "comparisons.metrics.grids", "comparisons.metrics.oscillation", "comparisons.metrics.tables",
-          "comparisons.models.systems", "comparisons.report.beam_pictures",
+          "comparisons.models.fem", "comparisons.models.protocol", "comparisons.models.rigid",
+          "comparisons.models.systems", "comparisons.report.beam_pictures", "comparisons.report.pictures",
           "comparisons.runs.baselines", "comparisons.runs.feasibility", "comparisons.runs.files",
           "comparisons.runs.folders", "comparisons.runs.imported", "comparisons.runs.parallel",
           "comparisons.runs.results", "comparisons.runs.run", "comparisons.runs.snapshots",
@@ -115,10 +118,17 @@ def _declared(entry):
                 yield f"{module.__name__}.{name}", documented
 
 
+def _inherits_docstring(cls, name, member):
+    """Whether `member`, an attribute of `cls` named `name`, overrides a base's without a docstring."""
+    own = member.__doc__ if isinstance(member, property) else getattr(inspect.unwrap(
+        getattr(member, "__func__", member)), "__doc__", None)
+    return not own and any(name in vars(base) for base in cls.__mro__[1:] if base is not object)
+
+
 def _methods(cls):
     """(name, object) for the public methods and properties defined in `cls` itself."""
     for name, member in vars(cls).items():
-        if name.startswith("_"):
+        if name.startswith("_") or _inherits_docstring(cls, name, member):
             continue
         if isinstance(member, (classmethod, staticmethod)):
             yield name, inspect.unwrap(member.__func__)

@@ -20,7 +20,20 @@ STATIC_COLUMNS = ("E_elastic", "E_plastic", LOAD_FACTOR)
 
 
 def fem_options_from(values: dict):
-    """FEOptions of checked values, where ``resolution = "reference"`` starts from the reference resolution."""
+    """FEOptions of checked values, where ``resolution = "reference"`` starts from the reference resolution.
+
+    Parameters
+    ----------
+    values : dict
+        The ``[fem]`` options, checked: FEOptions fields, and ``resolution`` ("default" or
+        "reference").
+
+    Returns
+    -------
+    fem_reference.FEOptions
+        The options: ``FEOptions.reference_resolution`` or ``FEOptions`` with the other values
+        over it.
+    """
     import fem_reference as fe
 
     values = dict(values)
@@ -29,6 +42,19 @@ def fem_options_from(values: dict):
 
 
 def fem_system(scene):
+    """The scene's system in the FE reference's description.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    fem_reference.System
+        Its beams (with their elastic and plastic material), joints, loads, gravity and initial
+        state, clamp rotations as `rotation_history` callables.
+    """
     import fem_reference as fe
     return system_of(scene, fe, lambda b: fe.Beam(b.length, b.width, b.height, b.youngs_modulus, b.density,
                                                   yield_stress=b.yield_stress, hardening_modulus=b.hardening_modulus),
@@ -36,6 +62,11 @@ def fem_system(scene):
 
 
 class FEModel(Model):
+    """The FE reference (``fem_reference``) as a model of the protocol: ``MODEL``, named "fem".
+
+    Its options are ``FEOptions``'s and ``resolution``; a dynamic run also keeps the energies and
+    the work ``W_ext`` of end loads and clamps, and its ParaView files beside the result.
+    """
     name = "fem"
     title = "FE reference"
     description = "corotational beam finite elements with fibre plasticity, generalised-alpha (MODEL.md section 3)"
@@ -50,8 +81,29 @@ class FEModel(Model):
         return table
 
     def check_options(self, scene, values):
-        """Each option by the FE reference's table, then together; then what the scene asks of them: a
-        step that divides the output interval, and samples the machine's memory can hold."""
+        """Check each option by the FE reference's table, then together, then against the scene.
+
+        The scene asks for a step that divides the output interval a whole number of times, so
+        that the FE samples fall on the output grid.
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene the options are for.
+        values : dict
+            The scene's ``[fem]`` section with any overrides over it.
+
+        Returns
+        -------
+        dict
+            The values in canonical form.
+
+        Raises
+        ------
+        OptionProblem
+            Naming the key (``dt`` or ``resolution`` for a step that does not divide the output
+            interval) and what is allowed.
+        """
         from fem_reference.options import OptionError, validate_option
 
         checked = {}
@@ -79,7 +131,21 @@ class FEModel(Model):
         return checked
 
     def values_per_sample(self, scene, values):
-        """The columns and, where it keeps them, the beam shapes of every sample (nodes and sections)."""
+        """The columns and, where it keeps them, the beam shapes of every sample (nodes and sections).
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene.
+        values : dict
+            The run's ``[fem]`` option values.
+
+        Returns
+        -------
+        int
+            The number of columns, plus 5 numbers per node and 2 per section of every beam when
+            ``keep_snapshots``.
+        """
         options = fem_options_from(values)
         snapshot = (len(scene.beams) * (options.elements_per_beam + 1) * 5 + len(scene.beams)
                     * options.elements_per_beam * options.section_points * 2) if options.keep_snapshots else 0
@@ -139,8 +205,25 @@ class FEModel(Model):
                                      "probes": list(scene.probes), "validity": res.validity})
 
     def reference_overrides(self, resolution, refinements=0):
-        """The named resolution ("reference" or "default", as in [fem] resolution), refined by twice
-        the elements and half the step each time."""
+        """The named resolution's step and elements, refined by twice the elements and half the step each time.
+
+        Parameters
+        ----------
+        resolution : {"default", "reference"}
+            As in ``[fem] resolution``.
+        refinements : int, optional
+            How many times to refine it.
+
+        Returns
+        -------
+        dict
+            ``dt`` (s) and ``elements_per_beam``.
+
+        Raises
+        ------
+        OptionProblem
+            For a resolution not known.
+        """
         if resolution not in RESOLUTIONS:
             raise OptionProblem("resolution", f"{resolution!r} is not allowed; choose one of "
                                               f"{', '.join(map(repr, RESOLUTIONS))}")
@@ -158,7 +241,23 @@ class FEModel(Model):
         return format_benchmark(report), report
 
     def relative_cost(self, scene, overrides):
-        """Against 20 elements per beam and dt = 1e-4 s, measured on two cores."""
+        """A run's cost against one elastic modal beam-second, to start the longest first.
+
+        Measured on two cores at 20 elements per beam and dt = 1e-4 s: proportional to the
+        duration, the beams, the elements and 1 / dt, 2.5 times more with plasticity.
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene.
+        overrides : dict
+            Option values over the scene's ``[fem]`` section.
+
+        Returns
+        -------
+        float
+            The relative cost.
+        """
         plastic = any(b.material == "elastic-plastic" for b in scene.beams)
         c = scene.duration * len(scene.beams) * (2.5 if plastic else 1.0)
         values = {**scene.options_of("fem"), **overrides}
@@ -169,7 +268,18 @@ class FEModel(Model):
 
 
 def refinement_design(scene) -> list[dict]:
-    """10 to 80 elements per beam with dt from 2e-4 to 2.5e-5 s, each level halving both."""
+    """10 to 80 elements per beam with dt from 2e-4 to 2.5e-5 s, each level halving both.
+
+    Parameters
+    ----------
+    scene : Scene
+        The study's scene (the design does not depend on it).
+
+    Returns
+    -------
+    list of dict
+        The option overrides of each of the four points: ``elements_per_beam`` and ``dt`` (s).
+    """
     return [{"elements_per_beam": 10 * 2 ** level, "dt": 2e-4 / 2 ** level} for level in range(4)]
 
 

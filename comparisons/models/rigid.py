@@ -11,6 +11,19 @@ STATIC_COLUMNS = DYNAMIC_COLUMNS + (LOAD_FACTOR,)
 
 
 def rigid_system(scene):
+    """The scene's system in the rigid model's description.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    rigid_model.System
+        Its beams as rigid bars (length, section, density; the material is kept but never read),
+        joints, loads, gravity and initial state, clamp rotations as ``RotationHistory``.
+    """
     import rigid_model as rm
     return system_of(scene, rm, lambda b: rm.Beam(b.length, b.width, b.height, b.youngs_modulus, b.density),
                      lambda table: rm.RotationHistory(**table))
@@ -22,6 +35,12 @@ def _named():
 
 
 class RigidModel(Model):
+    """The rigid-body limit (``rigid_model``) as a model of the protocol: ``MODEL``, named "rigid".
+
+    Its options are ``RigidOptions``'s (the integrator and its tolerances). It solves dynamics
+    and load-controlled statics; a scene under displacement control is refused (``(analysis)``),
+    since a rigid bar has no displacement to control.
+    """
     name = "rigid"
     title = "rigid bodies"
     description = "the rigid-body limit: rigid bars on the same joints and loads, no deformation, no plasticity"

@@ -42,12 +42,25 @@ STRAIGHT_BELOW = 1e-9
 class BeamShape:
     """One beam at one instant.
 
-    x_ref    (n,)   material coordinates along the beam, increasing, from 0 to the length l
-    position (n, 2) deformed centreline in the global plane (m)
-    colour   (n,)   the colour field at those points (e.g. the largest |eps_p| of the section's fibres)
-    width    section size b out of the plane (z), m
-    height   section size h in the plane, across the centreline, m
-    label    optional name, used in the zoom panel's caption
+    Parameters
+    ----------
+    x_ref : array_like, shape (n,)
+        Material coordinates along the beam (m), increasing, from 0 to the length l; n >= 2.
+    position : array_like, shape (n, 2)
+        The deformed centreline in the global plane (m).
+    colour : array_like, shape (n,)
+        The colour field at those points (e.g. the largest |eps_p| of the section's fibres).
+    width : float
+        Section size b out of the plane (z) (m).
+    height : float
+        Section size h in the plane, across the centreline (m).
+    label : str, optional
+        The beam's name, used in the zoom panel's caption.
+
+    Raises
+    ------
+    ValueError
+        When x_ref is not increasing and 1-D, or position and colour do not match it in shape.
     """
     x_ref: np.ndarray
     position: np.ndarray
@@ -73,29 +86,75 @@ class BeamShape:
 # ----------------------------------------------------------------------------------------------- geometry
 
 def chord_points(shape: BeamShape) -> np.ndarray:
-    """(n, 2) points of the chord at the beam's material coordinates, in proportion to x_ref."""
+    """The points of the chord at the beam's material coordinates, in proportion to x_ref.
+
+    Parameters
+    ----------
+    shape : BeamShape
+        The beam.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        Points on the segment from the first to the last centreline point (m).
+    """
     x, r = shape.x_ref, shape.position
     s = (x - x[0]) / (x[-1] - x[0])
     return r[0] + s[:, None] * (r[-1] - r[0])
 
 
 def deflection_from_chord(shape: BeamShape) -> np.ndarray:
-    """(n,) distance of each centreline point from its chord point."""
+    """The distance of each centreline point from its chord point.
+
+    Parameters
+    ----------
+    shape : BeamShape
+        The beam.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The distances (m).
+    """
     return np.linalg.norm(shape.position - chord_points(shape), axis=1)
 
 
 def magnified_centreline(shape: BeamShape, magnification: float) -> np.ndarray:
-    """(n, 2) centreline drawn with its deformation from the chord magnified: chord + m (position - chord)."""
+    """The centreline drawn with its deformation from the chord magnified: chord + m (position - chord).
+
+    Parameters
+    ----------
+    shape : BeamShape
+        The beam.
+    magnification : float
+        The factor m on the deformation.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        The drawn centreline (m); its ends are the beam's own.
+    """
     chord = chord_points(shape)
     return chord + magnification * (shape.position - chord)
 
 
 def choose_magnification(shapes, *, largest_fraction: float = 0.1) -> float:
-    """Largest 1-2-5 number (1, 2, 5, 10, 20, ...) that draws the largest deflection from a chord as at most
-    `largest_fraction` of that beam's length; never below 1 (and 1 for straight beams).
+    """The largest 1-2-5 magnification that draws no deflection larger than `largest_fraction` of its beam.
 
-    The drawn deflection then lies between 0.4 and 1 times `largest_fraction` of the length (1-2-5 steps are
-    at most 2.5 apart): 4-10 % of the length by default.
+    The 1-2-5 numbers are 1, 2, 5, 10, 20, ... The drawn deflection then lies between 0.4 and 1 times
+    `largest_fraction` of the length (1-2-5 steps are at most 2.5 apart): 4-10 % of the length by default.
+
+    Parameters
+    ----------
+    shapes : iterable of BeamShape
+        Every beam of every picture that shares the magnification.
+    largest_fraction : float, optional
+        The largest drawn deflection from a chord, as a fraction of that beam's length.
+
+    Returns
+    -------
+    float
+        The magnification; never below 1 (and 1 when every beam is straight).
     """
     wanted = math.inf
     for shape in shapes:
@@ -112,8 +171,23 @@ def choose_magnification(shapes, *, largest_fraction: float = 0.1) -> float:
 
 
 def refined(shape: BeamShape, points: int) -> BeamShape:
-    """The same beam at `points` evenly spaced material points: centreline by a cubic spline through the given
-    points (smooth like the beam between nodes), colour field linearly. Returned unchanged if already finer."""
+    """The same beam at `points` evenly spaced material points, for smooth drawing.
+
+    The centreline is interpolated by a cubic spline through the given points (smooth like the beam between
+    nodes), the colour field linearly.
+
+    Parameters
+    ----------
+    shape : BeamShape
+        The beam.
+    points : int
+        The number of points wanted.
+
+    Returns
+    -------
+    BeamShape
+        The resampled beam; `shape` itself if it already has as many points or more.
+    """
     if len(shape.x_ref) >= points:
         return shape
     from scipy.interpolate import CubicSpline
@@ -124,7 +198,20 @@ def refined(shape: BeamShape, points: int) -> BeamShape:
 
 
 def section_frames(centreline: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit tangents and in-plane normals (tangent turned +90 degrees), (n, 2) each, of a drawn centreline."""
+    """Unit tangents and in-plane normals (tangent turned +90 degrees) of a drawn centreline.
+
+    Parameters
+    ----------
+    centreline : ndarray, shape (n, 2)
+        The centreline's points.
+
+    Returns
+    -------
+    tangent : ndarray, shape (n, 2)
+        Unit tangents, by central differences (one-sided at the ends).
+    normal : ndarray, shape (n, 2)
+        Unit normals, the tangents turned +90 degrees.
+    """
     tangent = np.gradient(centreline, axis=0)
     tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
     normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
@@ -132,9 +219,24 @@ def section_frames(centreline: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def swept_solid(centreline: np.ndarray, width: float, height: float, colour=None):
-    """pyvista.StructuredGrid of dimensions (n, 2, 2): the rectangle `height` (along the in-plane normal) by
-    `width` (along z) swept along `centreline` (n, 2), centred on it. `colour` (n,) becomes the point array
-    "colour", constant over each section."""
+    """The beam's solid: its rectangular section swept along a centreline, centred on it.
+
+    Parameters
+    ----------
+    centreline : ndarray, shape (n, 2)
+        The drawn centreline (m).
+    width : float
+        The section's size along z (m).
+    height : float
+        The section's size along the in-plane normal (m).
+    colour : array_like, shape (n,), optional
+        The colour field; it becomes the point array "colour", constant over each section.
+
+    Returns
+    -------
+    pyvista.StructuredGrid
+        A grid of dimensions (n, 2, 2): along the beam, across the height, through the width.
+    """
     pv = _pyvista()
     _, normal = section_frames(centreline)
     across = np.array([-0.5, 0.5]) * height
@@ -258,23 +360,43 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
                  colour_range: tuple[float, float] | None = None, size: tuple[int, int] = (800, 500),
                  ground_pin=(0.0, 0.0), gravity: bool = True, zoom_at: tuple[int, float] | None = None,
                  zoom_length: float | None = None, points_per_beam: int = 301) -> bytes:
-    """PNG bytes, `size` = (width, height) pixels, of the beams at one instant.
-
-    shapes         BeamShape of every beam, in the scene's order (beam i+1 in captions unless labelled)
-    magnification  factor on the deformation from each chord (see choose_magnification); printed with the title
-    colour_label   title of the colour scale
-    colour_range   (low, high) of the colour scale, shared by pictures that pass the same one; None: from 0 (or
-                   the field's minimum, if negative) to the field's maximum over all beams; a field zero
-                   everywhere (elastic) then gets (0, 1e-6), draws in the scale's grey and is noted as elastic
-    ground_pin     (x, y) of the ground pin, drawn as a support symbol; None draws none
-    gravity        draw an arrow along -y marked g
-    zoom_at        (beam index, x) where the close-up is cut; None: where the colour field peaks, or where the
-                   deflection peaks if the field is uniform
-    zoom_length    length of the close-up piece along the beam; None: 15 section heights
-    points_per_beam  centrelines are resampled (cubic spline) to this many points so coarse meshes draw smooth
+    """A PNG picture of the beams at one instant, rendered off-screen.
 
     Layout: the whole system on the left, the close-up piece top right (outlined by a blue square in the
     main view), the colour scale bottom right.
+
+    Parameters
+    ----------
+    shapes : list of BeamShape
+        Every beam, in the scene's order (beam i+1 in captions unless labelled).
+    magnification : float
+        Factor on the deformation from each chord (see choose_magnification); printed with the title.
+    title : str
+        The picture's title.
+    colour_label : str, optional
+        Title of the colour scale.
+    colour_range : (float, float), optional
+        (low, high) of the colour scale, shared by pictures that pass the same one. None: from 0 (or the
+        field's minimum, if negative) to the field's maximum over all beams; a field zero everywhere
+        (elastic) then gets (0, 1e-6), draws in the scale's grey and is noted as elastic.
+    size : (int, int), optional
+        (width, height) of the picture (pixels).
+    ground_pin : (float, float) or None, optional
+        (x, y) of the ground pin (m), drawn as a support symbol; None draws none.
+    gravity : bool, optional
+        Draw an arrow along -y marked g.
+    zoom_at : (int, float), optional
+        (beam index, x in m) where the close-up is cut; None: where the colour field peaks, or where the
+        deflection peaks if the field is uniform.
+    zoom_length : float, optional
+        Length of the close-up piece along the beam (m); None: 15 section heights.
+    points_per_beam : int, optional
+        Centrelines are resampled (cubic spline) to this many points so that coarse meshes draw smooth.
+
+    Returns
+    -------
+    bytes
+        The PNG file.
     """
     pv = _pyvista()
     font = _font_file()
@@ -392,7 +514,13 @@ def render_beams(shapes, *, magnification: float, title: str, colour_label: str 
 
 
 def offscreen_rendering_works() -> bool:
-    """True if pyvista can render an off-screen picture here (tried once per process)."""
+    """Whether pyvista can render an off-screen picture here (tried once per process).
+
+    Returns
+    -------
+    bool
+        True when an 8 x 8 picture of a cube renders to an image of that size.
+    """
     global _OFFSCREEN
     if _OFFSCREEN is None:
         try:
