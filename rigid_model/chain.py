@@ -29,9 +29,14 @@ from .system import Clamp, Hinge, Pin, System
 class Chain:
     """The arrays of a system (bars indexed as in ``System.beams``).
 
-    Attributes
+    Parameters
     ----------
-    length, mu, mass, S, J, K, D : numpy.ndarray, shape (n,)
+    length, mu, mass : numpy.ndarray, shape (n,)
+        Each bar's length l (m), mass per length mu (kg/m) and mass m = mu l (kg).
+    S, J, K, D : numpy.ndarray, shape (n,)
+        Each bar's first moment m l / 2 (kg m) and moment of inertia m l^2 / 3 (kg m^2) about
+        its first end, the mass moment K = S + l D gravity acts on (kg m), and the mass D of
+        its descendants (kg) (module docstring).
     C : numpy.ndarray, shape (n, n)
         The kinetic energy's coefficients (module docstring).
     parent : numpy.ndarray of int, shape (n,)
@@ -50,14 +55,18 @@ class Chain:
     rotations : tuple
         The rotation history of each bar in ``clamped``.
     load_beam, load_at_tip : numpy.ndarray, shape (k,)
+        Each load's bar, and whether it acts at the tip (else at the first end).
     load_force : numpy.ndarray, shape (k, 2)
+        Each load's force, global components (N).
     load_moment, load_ramp : numpy.ndarray, shape (k,)
+        Each load's moment (N m) and ramp time (s).
     load_onto : numpy.ndarray, shape (k, n)
         load_onto[k, b] = 1 for load k's bar b.
     load_lever : numpy.ndarray, shape (k, n)
         l_a where bar a's angle moves load k's point (its bar's path for a tip load, the
         bar's ancestors for a root load), else 0.
     gravity : numpy.ndarray, shape (2,)
+        The acceleration of gravity, global components (m/s^2).
     """
     length: np.ndarray
     mu: np.ndarray
@@ -86,11 +95,29 @@ class Chain:
 
     @property
     def n(self) -> int:
+        """The number of bars."""
         return len(self.length)
 
 
 def root_joints(system: System) -> list:
-    """The joint holding each bar's first end; exactly one per bar, or ValueError."""
+    """The joint holding each bar's first end; exactly one per bar.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+
+    Returns
+    -------
+    list of Pin, Hinge or Clamp
+        Per bar, the joint holding its first end.
+
+    Raises
+    ------
+    ValueError
+        For a joint that is none of the three, one that names a bar the system lacks, a bar
+        held by two joints or by none.
+    """
     nb = len(system.beams)
     held: list = [None] * nb
     for joint in system.joints:
@@ -126,7 +153,25 @@ def _ancestry(parent: list[int]) -> np.ndarray:
 
 
 def build_chain(system: System) -> Chain:
-    """The arrays of ``system`` (see ``Chain``)."""
+    """The arrays of ``system`` (see ``Chain``).
+
+    Parameters
+    ----------
+    system : System
+        The system.
+
+    Returns
+    -------
+    Chain
+        Its topology, inertia, loads and gravity as arrays.
+
+    Raises
+    ------
+    ValueError
+        For a system without bars, joints that do not hold each bar once (`root_joints`), hinges
+        that form a closed loop, a bar without a finite positive size and density, or a load on
+        a bar the system lacks.
+    """
     nb = len(system.beams)
     if nb == 0:
         raise ValueError("a system needs at least one bar")

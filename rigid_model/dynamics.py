@@ -23,7 +23,20 @@ from .chain import Chain
 
 
 def load_factors(chain: Chain, t) -> np.ndarray:
-    """The loads' ramps lambda_k(t) in [0, 1], shape (..., k) for t of shape (...)."""
+    """The loads' ramps lambda_k(t) in [0, 1].
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    t : float or numpy.ndarray, shape (...)
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., k)
+        t / ramp_time clipped to [0, 1] per load; 1 for a load without a ramp.
+    """
     t = np.asarray(t, dtype=float)[..., None]
     ramp = chain.load_ramp
     ramping = ramp > 0.0
@@ -36,14 +49,18 @@ def all_angles(chain: Chain, t, q, qd):
     Parameters
     ----------
     chain : Chain
+        The system's arrays.
     t : float or numpy.ndarray, shape (...)
+        Times (s), for the clamps' rotation histories.
     q, qd : numpy.ndarray, shape (..., n_free)
-        The free angles and their rates, in the order of ``chain.free``.
+        The free angles (rad) and their rates (rad/s), in the order of ``chain.free``.
 
     Returns
     -------
     theta, omega : numpy.ndarray, shape (..., n)
+        Every bar's absolute angle (rad) and rate (rad/s).
     alpha_clamped : numpy.ndarray, shape (..., n_clamped)
+        The clamped bars' prescribed angular accelerations (rad/s^2), in the order of ``chain.clamped``.
     """
     q = np.asarray(q, dtype=float)
     shape = np.broadcast_shapes(q.shape[:-1], np.shape(t))
@@ -58,23 +75,77 @@ def all_angles(chain: Chain, t, q, qd):
 
 
 def directions(theta):
-    """e = (cos, sin) and n = (-sin, cos) of every bar, each of shape (..., n, 2)."""
+    """The unit vectors along and across every bar: e = (cos, sin) and n = (-sin, cos).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+
+    Returns
+    -------
+    e, n : numpy.ndarray, shape (..., n, 2)
+        Along each bar, and turned +90 degrees from it.
+    """
     c, s = np.cos(theta), np.sin(theta)
     return np.stack([c, s], axis=-1), np.stack([-s, c], axis=-1)
 
 
 def mass_matrix(chain: Chain, theta) -> np.ndarray:
-    """M(theta) over all bars, shape (..., n, n)."""
+    """The mass matrix M(theta) over all bars: M_ac = C_ac cos(theta_a - theta_c).
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, n)
+        M (kg m^2).
+    """
     return chain.C * np.cos(theta[..., :, None] - theta[..., None, :])
 
 
 def velocity_forces(chain: Chain, theta, omega) -> np.ndarray:
-    """h(theta, theta'), the centripetal part of the equations, shape (..., n)."""
+    """The centripetal part of the equations, h_a = sum_c C_ac sin(theta_a - theta_c) theta_c'^2.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta, omega : numpy.ndarray, shape (..., n)
+        The bars' angles (rad) and rates (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n)
+        h (N m).
+    """
     return np.matmul(chain.C * np.sin(theta[..., :, None] - theta[..., None, :]), (omega * omega)[..., None])[..., 0]
 
 
 def generalized_forces(chain: Chain, theta, gravity, lam) -> np.ndarray:
-    """Q: gravity ``gravity`` (shape (..., 2)) and the end loads at ramps ``lam`` (shape (..., k))."""
+    """The generalised forces Q of gravity and the end loads on every bar's angle.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+    gravity : array_like, shape (..., 2)
+        The acceleration of gravity, global components (m/s^2).
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors (`load_factors`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n)
+        Q (N m).
+    """
     c, s = np.cos(theta), np.sin(theta)
     gravity = np.asarray(gravity, dtype=float)
     Q = chain.K * (-gravity[..., 0, None] * s + gravity[..., 1, None] * c)
@@ -87,7 +158,26 @@ def generalized_forces(chain: Chain, theta, gravity, lam) -> np.ndarray:
 
 
 def angular_accelerations(chain: Chain, theta, omega, alpha_clamped, gravity, lam) -> np.ndarray:
-    """theta'' of every bar: the free rows solved, the clamped ones as prescribed; shape (..., n)."""
+    """The angular accelerations of every bar: the free rows solved, the clamped ones as prescribed.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta, omega : numpy.ndarray, shape (..., n)
+        The bars' angles (rad) and rates (rad/s).
+    alpha_clamped : numpy.ndarray, shape (..., n_clamped)
+        The clamped bars' prescribed accelerations (rad/s^2).
+    gravity : array_like, shape (..., 2)
+        The acceleration of gravity (m/s^2).
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n)
+        theta'' (rad/s^2).
+    """
     free, clamped = chain.free, chain.clamped
     M = mass_matrix(chain, theta)
     rhs = generalized_forces(chain, theta, gravity, lam) - velocity_forces(chain, theta, omega)
@@ -104,10 +194,27 @@ def angular_accelerations(chain: Chain, theta, omega, alpha_clamped, gravity, la
 
 
 def solve_positive_definite(M, b) -> np.ndarray:
-    """x of M x = b for one small symmetric positive definite M, by LAPACK's Cholesky (dposv).
+    """The solution x of M x = b for one small symmetric positive definite M, by LAPACK's Cholesky (dposv).
 
     numpy.linalg.solve spends about 14 us on a 2 x 2 system in its checks and dispatch, dposv
     about 2 us: the difference is most of an evaluation of the right-hand side.
+
+    Parameters
+    ----------
+    M : numpy.ndarray, shape (m, m)
+        The matrix.
+    b : numpy.ndarray, shape (m,)
+        The right-hand side.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m,)
+        x.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When M is not positive definite.
     """
     _, x, info = dposv(M, b)
     if info != 0:                                       # not positive definite: no rigid bar's mass matrix
@@ -122,6 +229,17 @@ def state_derivative(chain: Chain):
     (a 2-bar evaluation is a dozen small numpy operations and a Cholesky solve): no clamps
     means the free angles are all the angles, loads without a ramp have a constant factor,
     gravity's share of Q is K g.n with K g formed beforehand.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+
+    Returns
+    -------
+    callable
+        ``f(t, y) -> y'``, y = [free angles (rad), their rates (rad/s)], y' = [rates, angular
+        accelerations (rad/s^2)].
     """
     nf = len(chain.free)
     free, clamped = chain.free, chain.clamped
@@ -161,6 +279,18 @@ def root_accelerations(chain: Chain, theta, omega, alpha) -> np.ndarray:
 
     A bar's tip moves with sum over its path of l_a (theta_a'' n_a - theta_a'^2 e_a); a bar's
     first end moves with its ancestors' share of that sum (a pin or clamp point: zero).
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta, omega, alpha : numpy.ndarray, shape (..., n)
+        The bars' angles (rad), rates (rad/s) and accelerations (rad/s^2).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, 2)
+        The accelerations, global components (m/s^2).
     """
     e, n = directions(theta)
     own = chain.length[:, None] * (alpha[..., None] * n - (omega**2)[..., None] * e)
@@ -168,18 +298,59 @@ def root_accelerations(chain: Chain, theta, omega, alpha) -> np.ndarray:
 
 
 def tip_positions(chain: Chain, theta) -> np.ndarray:
-    """The global position of every bar's tip, shape (..., n, 2)."""
+    """The global position of every bar's tip.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, 2)
+        The tips' coordinates (m).
+    """
     e, _ = directions(theta)
     return chain.base + np.einsum("ab,...ai->...bi", chain.path, chain.length[:, None] * e)
 
 
 def kinetic_energy(chain: Chain, theta, omega) -> np.ndarray:
-    """1/2 theta'^T M theta', shape (...)."""
+    """The kinetic energy 1/2 theta'^T M theta'.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta, omega : numpy.ndarray, shape (..., n)
+        The bars' angles (rad) and rates (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        The energy (J).
+    """
     return 0.5 * np.einsum("...a,...ac,...c->...", omega, mass_matrix(chain, theta), omega)
 
 
 def gravity_potential(chain: Chain, theta, gravity) -> np.ndarray:
-    """-sum_b m_b g . r_G,b, the datum at the global origin; shape (...)."""
+    """The gravitational potential -sum_b m_b g . r_G,b, the datum at the global origin.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+    gravity : array_like, shape (2,)
+        The acceleration of gravity (m/s^2).
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        The potential (J).
+    """
     e, _ = directions(theta)
     gravity = np.asarray(gravity, dtype=float)
     return -(np.einsum("i,...i->...", chain.mass @ chain.base, gravity)
@@ -187,7 +358,22 @@ def gravity_potential(chain: Chain, theta, gravity) -> np.ndarray:
 
 
 def load_potential(chain: Chain, theta, lam) -> np.ndarray:
-    """-sum_k lambda_k (F_k . r_k + M_k theta_bk), the end loads' potential at their present size; shape (...)."""
+    """The end loads' potential at their present size, -sum_k lambda_k (F_k . r_k + M_k theta_bk).
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta : numpy.ndarray, shape (..., n)
+        The bars' angles (rad).
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        The potential (J); zero without loads.
+    """
     if not len(chain.load_beam):
         return np.zeros(np.shape(theta)[:-1])
     e, _ = directions(theta)

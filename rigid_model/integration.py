@@ -19,7 +19,7 @@ REPORT_INTERVAL = 0.05          # simulated seconds between progress reports
 class Integration:
     """What a run reached.
 
-    Attributes
+    Parameters
     ----------
     y : numpy.ndarray, shape (N, len(y0))
         The state at the first N grid times (all of them unless the run ended early).
@@ -28,6 +28,7 @@ class Integration:
     status : str
         "ok", "stopped" (by the progress callback) or the failure's text.
     steps, rhs_evaluations : int
+        The integrator's accepted steps and its evaluations of the right-hand side.
     """
     y: np.ndarray
     t: float
@@ -44,11 +45,15 @@ def integrate(f, y0, duration: float, t_grid, method: str, rtol: float, atol: fl
     f : callable
         f(t, y) -> y'.
     y0 : numpy.ndarray
+        The state at t = 0.
     duration : float
+        The end time (s).
     t_grid : numpy.ndarray
         Increasing output times from 0; the last may exceed ``duration`` by round-off.
     method : {"DOP853", "RK45", "Radau"}
+        scipy.integrate's method.
     rtol, atol : float
+        The integrator's relative and absolute error tolerances.
     progress : callable, optional
         progress(t, duration), called every ``REPORT_INTERVAL`` of simulated time and at the
         end; raising StopIteration stops the run (at the end it changes nothing).
@@ -56,6 +61,7 @@ def integrate(f, y0, duration: float, t_grid, method: str, rtol: float, atol: fl
     Returns
     -------
     Integration
+        The state at the grid times reached, the time reached, how the run ended and its counts.
     """
     n_grid = len(t_grid)
     ys = np.empty((n_grid, len(y0)))

@@ -28,7 +28,21 @@ class OptionError(ValueError):
 
 @dataclass(frozen=True)
 class OptionSpec:
-    """One option: its default, its meaning, and what it may be."""
+    """One option: its default, its meaning, and what it may be.
+
+    Parameters
+    ----------
+    default : object
+        The value when none is given.
+    doc : str
+        What the option sets, with its unit.
+    choices : tuple of str, optional
+        The values allowed, for an option that is a choice; empty for a number.
+    minimum : float or None, optional
+        A number's exclusive lower bound; None for none.
+    maximum : float or None, optional
+        A number's inclusive upper bound; None for none.
+    """
     default: Any
     doc: str
     choices: tuple = ()
@@ -52,7 +66,7 @@ def validate_option(key: str, value):
     ----------
     key : str
         An option's name (a key of ``SPECS``).
-    value
+    value : object
         The value given.
 
     Returns

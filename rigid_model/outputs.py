@@ -34,12 +34,36 @@ ENERGY_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load")
 
 
 def probe_tag(p: float) -> str:
-    """``mid`` for x/l = 0.5, ``at_{p:g}`` for any other probe."""
+    """The tag of a probe in column names: ``mid`` for x/l = 0.5, ``at_{p:g}`` for any other.
+
+    Parameters
+    ----------
+    p : float
+        The probe's position x / l.
+
+    Returns
+    -------
+    str
+        The tag.
+    """
     return "mid" if p == 0.5 else f"at_{p:g}"
 
 
 def beam_column_names(i: int, probes) -> list[str]:
-    """The columns of bar i (numbered from 1), in order."""
+    """The columns of bar i (numbered from 1), in order.
+
+    Parameters
+    ----------
+    i : int
+        The bar's number, from 1.
+    probes : sequence of float
+        x / l of the probe sections.
+
+    Returns
+    -------
+    list of str
+        theta_i, omega_i, per probe w, M and the two plastic strains, then x_tip_i and y_tip_i.
+    """
     names = [f"theta_{i}", f"omega_{i}"]
     for p in probes:
         tag = probe_tag(p)
@@ -50,7 +74,20 @@ def beam_column_names(i: int, probes) -> list[str]:
 
 
 def column_names(n_beams: int, probes) -> list[str]:
-    """Every column of a result, ``t`` aside."""
+    """Every column of a result, ``t`` aside.
+
+    Parameters
+    ----------
+    n_beams : int
+        The number of bars.
+    probes : sequence of float
+        x / l of the probe sections.
+
+    Returns
+    -------
+    list of str
+        Every bar's columns (`beam_column_names`), then the energies, E_numerical and E_total.
+    """
     names = []
     for i in range(1, n_beams + 1):
         names += beam_column_names(i, probes)
@@ -63,7 +100,22 @@ def _cross(a, b):
 
 
 def bar_loads(chain: Chain, lam, tip_only: bool = False) -> np.ndarray:
-    """The end loads' force on each bar, shape (..., n, 2); only the tip loads with ``tip_only``."""
+    """The end loads' force on each bar; only the tip loads with ``tip_only``.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors.
+    tip_only : bool, optional
+        Count the tip loads only.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, 2)
+        The sum of the loads' forces on each bar, global components (N).
+    """
     force = lam[..., :, None] * chain.load_force
     if tip_only:
         force = force * chain.load_at_tip[:, None]
@@ -71,7 +123,24 @@ def bar_loads(chain: Chain, lam, tip_only: bool = False) -> np.ndarray:
 
 
 def joint_reactions(chain: Chain, theta, omega, alpha, gravity, lam) -> np.ndarray:
-    """The force on each bar at its first end from its pin, clamp or parent; shape (..., n, 2)."""
+    """The force on each bar at its first end from its pin, clamp or parent.
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    theta, omega, alpha : numpy.ndarray, shape (..., n)
+        The bars' angles (rad), rates (rad/s) and angular accelerations (rad/s^2).
+    gravity : array_like, shape (..., 2)
+        The acceleration of gravity (m/s^2).
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, 2)
+        The reactions, global components (N).
+    """
     e, n = directions(theta)
     a0 = root_accelerations(chain, theta, omega, alpha)
     a_centre = a0 + (chain.length / 2)[:, None] * (alpha[..., None] * n - (omega**2)[..., None] * e)
@@ -81,7 +150,26 @@ def joint_reactions(chain: Chain, theta, omega, alpha, gravity, lam) -> np.ndarr
 
 
 def section_moments(chain: Chain, probes, theta, omega, alpha, gravity, lam) -> np.ndarray:
-    """M at x = p l of every bar for every probe p, shape (..., n, n_probes) (module docstring)."""
+    """The bending moment M at x = p l of every bar for every probe p (module docstring).
+
+    Parameters
+    ----------
+    chain : Chain
+        The system's arrays.
+    probes : sequence of float
+        x / l of the probe sections.
+    theta, omega, alpha : numpy.ndarray, shape (..., n)
+        The bars' angles (rad), rates (rad/s) and angular accelerations (rad/s^2).
+    gravity : array_like, shape (..., 2)
+        The acceleration of gravity (m/s^2).
+    lam : numpy.ndarray, shape (..., k)
+        The loads' ramp factors.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, n_probes)
+        The moments (N m), MODEL.md's sign.
+    """
     e, _ = directions(theta)
     a0 = root_accelerations(chain, theta, omega, alpha)
     reactions = joint_reactions(chain, theta, omega, alpha, gravity, lam)
@@ -101,17 +189,20 @@ def columns(chain: Chain, probes, theta, omega, alpha, gravity, lam) -> dict:
     Parameters
     ----------
     chain : Chain
+        The system's arrays.
     probes : sequence of float
         x / l of the probe sections.
     theta, omega, alpha : numpy.ndarray, shape (N, n)
         Angles, rates and angular accelerations at N instants.
     gravity : numpy.ndarray, shape (2,) or (N, 2)
+        The acceleration of gravity (m/s^2); per instant in a static solve, which scales it.
     lam : numpy.ndarray, shape (N, k)
         The loads' factors.
 
     Returns
     -------
     dict of name -> numpy.ndarray of shape (N,)
+        Every column, SI units.
     """
     moments = section_moments(chain, probes, theta, omega, alpha, gravity, lam)
     tips = tip_positions(chain, theta)

@@ -17,6 +17,7 @@ def prescribed_angle(kind: str, theta0: float, omega: float, ramp_time: float, a
     Parameters
     ----------
     kind : {"constant", "spin-up", "harmonic"}
+        The history's formula.
     theta0, omega, ramp_time, amplitude, frequency : float
         The history's parameters (see ``system.RotationHistory``).
     t : float or numpy.ndarray
@@ -25,7 +26,12 @@ def prescribed_angle(kind: str, theta0: float, omega: float, ramp_time: float, a
     Returns
     -------
     theta, theta_dot, theta_ddot : numpy.ndarray
-        Each of the shape of ``t``.
+        The angle (rad), rate (rad/s) and acceleration (rad/s^2), each of the shape of ``t``.
+
+    Raises
+    ------
+    ValueError
+        For a kind not known.
     """
     t = np.asarray(t, dtype=float)
     if kind == "spin-up":

@@ -19,7 +19,11 @@ from .chain import Chain
 
 
 class NoEquilibrium(ValueError):
-    """A free bar's loads and weight have no static equilibrium."""
+    """A free bar's loads and weight have no static equilibrium.
+
+    The message names the bar, the moment of its loads and the moment its weight and the
+    forces on its path can balance.
+    """
 
 
 def equilibrium_angles(chain: Chain, q0) -> np.ndarray:
@@ -28,12 +32,15 @@ def equilibrium_angles(chain: Chain, q0) -> np.ndarray:
     Parameters
     ----------
     chain : Chain
+        The system's arrays.
     q0 : numpy.ndarray, shape (n_free,)
-        The initial free angles: each answer is the equilibrium branch nearest to them.
+        The initial free angles (rad): each answer is the equilibrium branch nearest to them.
 
     Returns
     -------
     numpy.ndarray, shape (n_free,)
+        The equilibrium angles (rad), each within pi of its initial angle; an angle nothing
+        acts on keeps its initial value.
 
     Raises
     ------

@@ -6,7 +6,9 @@ decides what is public and which of its checks are required.
 What is public, per entry of ``PUBLIC``:
 
 - a package or module with an ``__all__``: the names in it (the package's declared surface; the
-  lazily imported names of ``fem_reference`` and ``rigid_model`` included);
+  lazily imported names of ``fem_reference`` and ``rigid_model`` included); such a package's
+  modules, which the harness and the documentation's module pages also reach into, are judged
+  whole where ``PUBLIC`` lists them one by one;
 - otherwise every module-level function and class defined in the module, or in the package's
   modules, whose name and module names do not start with an underscore;
 - and, for every public class, the public methods, class and static methods and properties
@@ -32,6 +34,8 @@ from numpydoc.validate import validate
 
 # The packages (or modules) whose public surface passes; a new module joins the list when it does.
 PUBLIC = ["fem_reference", "rigid_model",
+          *(f"rigid_model.{m}" for m in ("api", "chain", "dynamics", "integration", "options", "outputs",
+                                         "rotation", "statics", "system")),
           "comparisons.chart_style", "comparisons.html_pages", "comparisons.registry",
           "comparisons.metrics.energy", "comparisons.metrics.errors", "comparisons.metrics.events",
           "comparisons.metrics.grids", "comparisons.metrics.oscillation", "comparisons.metrics.tables",
