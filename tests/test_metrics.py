@@ -317,3 +317,28 @@ def test_a_study_tabulates_and_targets_the_registrys_study_metrics():
     assert parse_target("M_mid_1.rms_rel=0.05") == ("M_mid_1", "rms_rel", 0.05)
     with pytest.raises(SceneError, match="max_rel, rms_rel"):
         parse_target("M_mid_1.max_abs=0.05")
+
+
+def test_the_old_energy_metric_names_are_read_as_the_new_ones(tmp_path):
+    """energy.modal_/fem_ abs_/rel_residual, the names from before the keys were named by role,
+    load as energy.judged_/reference_..., and bound the same values: a judged residual of 2e-4
+    fails a bound of 1e-4 under either name, and the failure names the registry's metric."""
+    from comparisons.metrics.thresholds import acceptance_problem, check_thresholds
+    from comparisons.scenes.reader import BUNDLED, parse_scene
+    old = {"energy.modal_rel_residual": 1e-4, "energy.modal_abs_residual": 1.0, "energy.fem_rel_residual": 0.05,
+           "energy.fem_abs_residual": 2.0}
+    text = (BUNDLED / "paper_single_elastic.toml").read_text() + "\n[acceptance]\n" + "".join(
+        f'"{k}" = {v}\n' for k, v in old.items())
+    scene = parse_scene(text, tmp_path / "old_names.toml")
+    assert scene.acceptance == {"energy.judged_rel_residual": 1e-4, "energy.judged_abs_residual": 1.0,
+                                "energy.reference_rel_residual": 0.05, "energy.reference_abs_residual": 2.0}
+    assert set(registry.ALIASES.values()) == set(registry.names(registry.BALANCE_METRICS))
+    rows = [{"quantity": "energy", "judged_rel_residual": 2e-4, "reference_rel_residual": 0.01}]
+    for key in ("energy.modal_rel_residual", "energy.judged_rel_residual"):
+        assert acceptance_problem(key, []) is None
+        failure, = check_thresholds(rows, {key: 1e-4})
+        assert (failure["metric"], failure["value"]) == ("judged_rel_residual", 2e-4)
+    assert check_thresholds(rows, {"energy.fem_rel_residual": 0.05}) == []
+    assert "modal_rel_residual" in acceptance_problem("energy.drift", [])        # the refusal lists the aliases
+    for m in registry.BALANCE_METRICS:
+        assert m.role in ("judged", "reference") and m.name.startswith(m.role + "_")

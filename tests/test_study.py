@@ -147,3 +147,60 @@ def test_the_study_page_loads_offline_in_a_browser(first):
     assert check.ok and not check.external_links, check.problems()
     # an error-against-cost chart per main quantity, one against the modes, and figure 6
     assert check.figures >= 3 + 1 + 1, check.figures
+
+
+def test_a_point_judged_on_a_shortened_span_says_so(first, tmp_path, capsys, monkeypatch):
+    """Against a reference flagged at 0.05 s (its own series, the flag added), every point is judged
+    up to 0.05 s only: study.csv says so in judged_until, and each metric is the one of the series
+    cut there, recomputed here from the result files; --target says the span too. Nothing runs:
+    the points are in the store."""
+    from comparisons.cli import main
+    from comparisons.metrics.compare import compare_scene
+    from comparisons.runs.results import read_result, write_result
+    folder, points, store, st = first
+    ref = read_result(st.paths["reference"])
+    flag = 0.05
+    flagged = write_result(tmp_path / "flagged.fem.h5", model=ref.model, scene=st.scene, t=ref.t, series=ref.series,
+                           options=ref.options, stats=ref.stats, metadata=ref.metadata,
+                           validity=f"invalid from t = {flag} s: plastic strain 0.06 exceeds its limit 0.05",
+                           violation={"t": flag, "quantity": "plastic strain", "value": 0.06, "limit": 0.05})
+    monkeypatch.setattr(study_module, "run_tasks", lambda *a, **k: pytest.fail("a stored point ran again"))
+    short = run_study(st.scene, points, tmp_path / "out", reference_file=flagged, store=store, progress=False)
+    write_outputs(short, tmp_path / "out")
+    rows = read_csv(tmp_path / "out" / "study.csv")
+    assert [r["judged_until"] for r in rows] == [flag] * len(points)
+    assert all(r["judged_until"] is None for r in read_csv(folder / "study.csv"))       # valid: the whole run
+    keep = ref.t <= flag
+    for p, row in zip(points, rows):
+        res = read_result(st.paths[p])
+        mine = res.t <= flag
+        cut = compare_scene(st.scene, res.t[mine], {k: v[mine] for k, v in res.series.items()},
+                            ref.t[keep], {k: v[keep] for k, v in ref.series.items()})
+        for q in QUANTITIES:
+            assert row[f"{q}.rms_rel"] == cut.row(q)["rms_rel"], (p, q)
+    assert "judged up to where a run left its validity" in (tmp_path / "out" / "study.html").read_text()
+    assert main(["study", str(st.scene.path), "--sweep", "modal.transverse_modes=1,3,6", "--reference", str(flagged),
+                 "--store", str(store.root), "--out", str(tmp_path / "again"), "--quiet",
+                 "--target", "w_mid_1.rms_rel=10"]) == 0
+    assert f"judged up to t = {flag:.4g} s only" in capsys.readouterr().out
+
+
+def test_the_error_charts_draw_the_floor_within_their_axes_and_name_the_front(first, monkeypatch):
+    """The reference's floor lies inside each error chart's y-range (log axes: a horizontal line does
+    not widen them by itself, and the floor sits below every point here), with a legend entry; the
+    Pareto front's points carry their labels; and only the models the study ran have rows."""
+    from comparisons.studies import page
+    _, _, _, st = first
+    monkeypatch.setattr(page, "_png", lambda fig: fig)
+    for q in ("w_mid_1", "M_mid_1"):
+        ax = page.cost_chart(st, q).axes[0]
+        low, high = ax.get_ylim()
+        assert low < st.floor[q] < high, (q, st.floor[q], ax.get_ylim())
+        assert any("floor" in t.get_text() for t in ax.get_legend().get_texts())
+        front = {page.point_name(r) for r in st.rows if r[f"pareto.{q}"]}
+        assert front and front == {t.get_text() for t in ax.texts}
+    ax = page.factor_chart(st, "transverse_modes", page.main_quantities(st)).axes[0]
+    low, high = ax.get_ylim()
+    assert all(low < st.floor[q] < high for q in page.main_quantities(st) if st.floor.get(q, 0) > 0)
+    table = page.cheapest_table(st)
+    assert ">modal<" in table and ">fem<" not in table

@@ -133,3 +133,78 @@ def test_both_models_say_alike_when_energy_is_conserved(loads, conserved):
     turning = load_scene("hard/spin_up_epp")
     assert not mm_validity.conserves_energy(modal_system(turning))
     assert not fe_validity.conserves_energy(fem_system(turning), turning.duration)
+
+
+# ---------------------------------------------------------------- what the pages judge, and what they leave out
+
+FLAG = 0.5          # s: where the constructed judged run leaves its validity
+TAIL = 1e20         # what it is multiplied by after: the zero-order spin-up beam's divergence, as the issue saw it
+
+
+def _swing(t):
+    e_kin = 0.5 * (1.8 * np.cos(6.0 * t)) ** 2
+    return {"theta_1": 0.3 * np.sin(6.0 * t), "omega_1": 1.8 * np.cos(6.0 * t), "w_mid_1": 1e-4 * np.sin(30.0 * t),
+            "M_mid_1": 0.2 * np.sin(30.0 * t), "E_kin": e_kin, "E_grav": 1.62 - e_kin, "E_elastic": 0 * t}
+
+
+def flagged_pair(tmp_path):
+    """A scene file and two result files of it: the judged one flagged at FLAG and TAIL times larger
+    after it (slightly off the reference before: 1 % on w_mid_1), the reference valid throughout."""
+    from comparisons.runs.results import write_result
+    path = tmp_path / "swing.toml"
+    path.write_text((BUNDLED / "paper_single_elastic.toml").read_text().replace("duration = 2.0", "duration = 1.0"))
+    scene = load_scene(path)
+    t = np.arange(1001) * 1e-3
+    judged = {k: np.where(t > FLAG, TAIL * v, v) for k, v in _swing(t).items()}
+    judged["w_mid_1"] = np.where(t > FLAG, judged["w_mid_1"], 1.01 * judged["w_mid_1"])
+    common = dict(scene=scene, t=t, options={}, stats={"steps": 1000, "wall_time": 0.1}, metadata={})
+    files = (write_result(tmp_path / "swing.modal.h5", model="modal", series=judged,
+                          validity=f"invalid from t = {FLAG} s: |w| / l = 0.2 exceeds its limit 0.1",
+                          violation={"t": FLAG, "quantity": "|w| / l", "value": 0.2, "limit": 0.1}, **common),
+             write_result(tmp_path / "swing.fem.h5", model="fem", series=_swing(t), **common))
+    return scene, *files
+
+
+def test_metrics_findings_and_axes_stop_at_the_first_flag_and_say_so(tmp_path, monkeypatch):
+    """Up to the flag the judged run is 1 % off on w_mid_1, after it 1e20 times larger: the metric is
+    the 1 % (max |err| / peak = 0.01 to round-off), the findings name no larger number, the metric
+    table says the span, what follows is summarised apart as 1e20 times the valid peak, and every
+    figure's y-range is that of the valid part (within 5 % padding), not the tail's."""
+    from comparisons.report import figures, pages
+    from comparisons.report.compared import beyond_validity, compare_results, judged_span
+    scene, judged, reference = flagged_pair(tmp_path)
+    c = compare_results(scene, read_result(judged), read_result(reference))
+    assert c.valid_until == FLAG
+    assert abs(c.row("w_mid_1")["max_rel"] - 0.01) < 1e-9
+    assert all(r["max_rel"] < 0.011 for r in c.rows)
+    assert judged_span(c) == "over t from 0 to 0.5 s only, where the modal model left its validity (of 1 s run)"
+    beyond, = [b for b in beyond_validity(c) if "modal" in b]
+    assert beyond.startswith("Beyond validity (t > 0.5 s to 1 s), not judged") and "reaches 1e+20 times" in beyond
+    found = pages.findings(c)
+    assert any(f.startswith("midspan deflection") and "largest difference 1% of the reference's peak" in f
+               for f in found), found
+    assert not any("e+" in f for f in found)
+    assert "Taken over t from 0 to 0.5 s only" in pages._metrics_html(c)
+    monkeypatch.setattr(figures, "_png", lambda fig: fig)
+    valid = read_result(judged).t <= FLAG
+    for col in ("theta_1", "w_mid_1"):
+        peak = max(np.abs(read_result(judged).series[col][valid]).max(), np.abs(read_result(reference).series[col]).max())
+        for fig in (figures.overlay(c.reference.t, c.reference.series[col], c.judged.t, c.judged.series[col], col, "",
+                                    invalid_from=c.valid_until),
+                    figures.discrepancy(c.reference.t, c.judged.series[col] - c.reference.series[col], col, "", peak,
+                                        invalid_from=c.valid_until)):
+            low, high = fig.axes[0].get_ylim()
+            assert max(abs(low), abs(high)) < 1.2 * peak, (col, low, high, peak)
+    # the balance residuals with a drift of 1e-3 J drawn in: the valid part's scale, not the tail's 1e20 J
+    curves = {m: (r.t, r.series["E_kin"] + r.series["E_grav"] - 1.62 + 1e-3 * np.sin(6.0 * r.t))
+              for m, r in (("modal", c.judged), ("fem", c.reference))}
+    assert max(map(abs, figures.energy_balance(curves, invalid_from=c.valid_until).axes[0].get_ylim())) < 1.2e-3
+
+
+def test_compare_says_over_which_span_it_judged_and_what_lies_beyond(tmp_path, capsys):
+    scene, judged, reference = flagged_pair(tmp_path)
+    assert main(["compare", str(scene.path), "--modal-result", str(judged), "--fem-result", str(reference)]) == 0
+    out = capsys.readouterr().out
+    assert "metrics taken over t from 0 to 0.5 s only, where the modal model left its validity" in out
+    assert "Beyond validity (t > 0.5 s to 1 s), not judged: the modal model's" in out
+    assert "e+20" not in out.split("Beyond validity")[0].split("metrics taken")[1]     # the table is the valid part's
