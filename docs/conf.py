@@ -9,6 +9,7 @@ offline: the theme's fonts and icons are its own static files and MathJax is ser
 from __future__ import annotations
 
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -36,7 +37,7 @@ extensions = [
 
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
-exclude_patterns = ["_build", "examples/README.rst", "gallery/*.py", "gallery/*.ipynb", "gallery/*.zip",
+exclude_patterns = ["_build", "examples", "gallery/*.py", "gallery/*.ipynb", "gallery/*.zip",
                     "gallery/*.md5", "gallery/*.codeobj.json", "gallery/*.pickle"]
 
 # --- MyST: `$...$` and `$$...$$` math, `:::` fences, anchors for `page.md#a-heading` links
@@ -70,6 +71,8 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "min_reported_time": 0,
     "show_signature": False,
+    # its timing pages load a table script from a CDN: the site must open offline
+    "write_computation_times": False,
 }
 
 # --- HTML
@@ -96,3 +99,20 @@ html_sidebars = {"**": ["sidebar-nav-bs"], "index": []}
 html_context = {"default_mode": "light"}
 
 nitpicky = False
+
+
+# A bar in a docstring is mathematics (|x|, |E_total - E_total(0)|), never a reStructuredText
+# substitution: escaped outside inline literals, so that a docstring written for a terminal renders
+# as it reads there.
+_LITERAL = re.compile(r"(``.*?``|`[^`]*`)")
+
+
+def _escape_bars(app, what, name, obj, options, lines):
+    for i, line in enumerate(lines):
+        if "|" in line and not line.lstrip().startswith(("|", "+")):
+            parts = _LITERAL.split(line)
+            lines[i] = "".join(p if k % 2 else p.replace("|", r"\|") for k, p in enumerate(parts))
+
+
+def setup(app):
+    app.connect("autodoc-process-docstring", _escape_bars, priority=400)
