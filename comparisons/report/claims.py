@@ -1,11 +1,15 @@
-"""The paper's claims (MODEL.md section 1), each evaluated on both models' comparisons."""
+"""The paper's claims (MODEL.md section 1), each evaluated on both models' comparisons, over the
+span where both runs of a comparison are valid (`metrics.spans`), as the metrics are."""
 from __future__ import annotations
+
+from types import SimpleNamespace
 
 import numpy as np
 
 from ..metrics import compare
 from ..metrics.errors import time_mean
 from ..metrics.oscillation import amplitude_decay_ratio, dominant_frequency
+from ..metrics.spans import valid_part
 from ..registry import compared_pair
 
 JUDGED, REFERENCE = compared_pair()      # the model judged, and its reference
@@ -16,6 +20,13 @@ PAIRS = (("paper_single_elastic", "paper_single_epp"), ("paper_double_elastic", 
 def run_of(comparison, model: str):
     """The result of ``model`` in a comparison: the judged one or its reference."""
     return comparison.judged if model == JUDGED else comparison.reference
+
+
+def judged_run(comparison, model: str):
+    """The part of ``model``'s run that a claim may read: t and series up to the comparison's
+    ``valid_until`` (all of it where both runs stayed valid)."""
+    t, series = valid_part(run_of(comparison, model), getattr(comparison, "valid_until", None))
+    return SimpleNamespace(t=t, series=series)
 
 
 def paper_claims(pages: list) -> list[dict]:
@@ -33,21 +44,21 @@ def paper_claims(pages: list) -> list[dict]:
         for q in ("w_mid_1", "M_mid_1"):
             per = {}
             for m in (JUDGED, REFERENCE):
-                a = abs(time_mean(run_of(ce, m).t, run_of(ce, m).series[q]))
-                b = abs(time_mean(run_of(cp, m).t, run_of(cp, m).series[q]))
+                a = abs(time_mean(judged_run(ce, m).t, judged_run(ce, m).series[q]))
+                b = abs(time_mean(judged_run(cp, m).t, judged_run(cp, m).series[q]))
                 per[m] = (b > a, f"|mean| {a:.3g} → {b:.3g}")
             claims.append({"claim": f"{plastic}: |mean({q})| grows with plasticity", **per})
         per = {}
         for m in (JUDGED, REFERENCE):
-            de = amplitude_decay_ratio(run_of(ce, m).t, run_of(ce, m).series["w_mid_1"])
-            dp = amplitude_decay_ratio(run_of(cp, m).t, run_of(cp, m).series["w_mid_1"])
+            de = amplitude_decay_ratio(judged_run(ce, m).t, judged_run(ce, m).series["w_mid_1"])
+            dp = amplitude_decay_ratio(judged_run(cp, m).t, judged_run(cp, m).series["w_mid_1"])
             per[m] = (dp < de, f"decay ratio {de:.3g} → {dp:.3g}")
         claims.append({"claim": f"{plastic}: the w_mid_1 vibration amplitude decays with plasticity", **per})
         per = {}
         floor = compare.vibration_floor_hz(cp.scene)
         for m in (JUDGED, REFERENCE):
-            fe = dominant_frequency(run_of(ce, m).t, run_of(ce, m).series["w_mid_1"], min_hz=floor)
-            fp = dominant_frequency(run_of(cp, m).t, run_of(cp, m).series["w_mid_1"], min_hz=floor)
+            fe = dominant_frequency(judged_run(ce, m).t, judged_run(ce, m).series["w_mid_1"], min_hz=floor)
+            fp = dominant_frequency(judged_run(cp, m).t, judged_run(cp, m).series["w_mid_1"], min_hz=floor)
             change = (fp - fe) / fe
             per[m] = (abs(change) < 0.05, f"{fe:.4g} Hz → {fp:.4g} Hz ({100 * change:+.2g}%)")
         claims.append({"claim": f"{plastic}: plasticity barely changes the w_mid_1 frequency (< 5%)", **per})
@@ -56,7 +67,7 @@ def paper_claims(pages: list) -> list[dict]:
         for fibre in ("bot", "top"):
             per = {}
             for m in (JUDGED, REFERENCE):
-                r = run_of(c, m)
+                r = judged_run(c, m)
                 inner = float(np.max(np.abs(r.series[f"eps_p_{fibre}_1"])))
                 outer = float(np.max(np.abs(r.series[f"eps_p_{fibre}_2"])))
                 per[m] = (inner > outer, f"inner {inner:.3g}, outer {outer:.3g}")
@@ -73,7 +84,7 @@ def paper_claims(pages: list) -> list[dict]:
                                 "0.6 s and 0.91 s (within 0.05 s)", **per})
         per = {}
         for m in (JUDGED, REFERENCE):
-            r = run_of(c, m)
+            r = judged_run(c, m)
             shares = [growth_near(r.t, r.series[f"eps_p_{f}_{i}"], compare.PAPER_FAST_CHANGE_TIMES, 0.05)
                       for i in (1, 2) for f in ("bot", "top")]
             shares = [s for s in shares if s is not None]

@@ -66,8 +66,9 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
     return _png(fig)
 
 
-def elastic_and_plastic(entries, title: str, unit: str) -> bytes:
-    """The paper's comparison: an elastic and an elasto-plastic run of one system, both models.
+def elastic_and_plastic(entries, title: str, unit: str, invalid_from: float | None = None) -> bytes:
+    """The paper's comparison: an elastic and an elasto-plastic run of one system, both models;
+    after ``invalid_from`` (a run of either left its validity) shaded, the axis fitted to before.
 
     entries: (label, t, x, model, plastic) with model "fem" or "modal"."""
     fig, ax = _axes(2.8)
@@ -75,6 +76,7 @@ def elastic_and_plastic(entries, title: str, unit: str) -> bytes:
     for name, t, x, model, plastic in entries:
         ax.plot(t, x, color=colours[plastic], lw=1.2 if model == REFERENCE else 0.9,
                 ls="-" if model == REFERENCE else "--", label=name)
+    _shade_beyond(ax, invalid_from, [(t, x) for _, t, x, _, _ in entries])
     ax.set(xlabel="t (s)", ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=7, ncol=2)

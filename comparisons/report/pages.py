@@ -354,7 +354,9 @@ def _pair_figures(pages: list[ScenePage]) -> str:
                        for p, c in ((False, found[elastic]), (True, found[plastic])) for m in (REFERENCE, JUDGED)]
             title, unit = label(q, n)
             title = f"{found[plastic].scene.title.replace(', elasto-plastic', '')}: {title}"
-            out.append(html.image(figures.elastic_and_plastic(entries, title, unit), f"{plastic}: {q}"))
+            flags = [c.valid_until for c in (found[elastic], found[plastic]) if c.valid_until is not None]
+            out.append(html.image(figures.elastic_and_plastic(entries, title, unit, min(flags, default=None)),
+                                  f"{plastic}: {q}"))
     return "".join(out)
 
 
