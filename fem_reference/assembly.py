@@ -15,6 +15,26 @@ from .section import fibre_layout
 
 
 class Model:
+    """The discrete model of a system at given options: element data, masses, loads, band structure.
+
+    Built once per run. It holds the history (fibre plastic strains, chord angles) and the trial
+    buffers every evaluation writes; the free DOFs are numbered by reverse Cuthill-McKee, row i of
+    the band being global DOF ``free[i]``.
+
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads, gravity and initial state.
+    options : FEOptions
+        Elements per beam, sections, fibres, plasticity, mass formulation, rotary inertia.
+
+    Raises
+    ------
+    ValueError
+        For a system without beams or free DOFs, fewer than one element per beam, an end load
+        at an end other than 'tip' or 'root', or a joint problem (``joints``).
+    """
+
     def __init__(self, system: System, options: FEOptions):
         self.system = system
         self.options = options
@@ -158,7 +178,13 @@ class Model:
                                  self.translation_mass, self.gravity_force)
 
     def element_data(self):
-        """The arrays the compiled kernel reads, shared by reference with this model."""
+        """The arrays the compiled kernel reads, shared by reference with this model.
+
+        Returns
+        -------
+        ElementData
+            The element arrays, history and trial buffers (``corotational.ElementData``).
+        """
         return ElementData(self.elem_dofs, self.L0, self.beta_ref, self.B1, self.B2, self.secw,
                            self.elem_EA, self.elem_EI, self.elem_E, self.elem_H, self.elem_sy,
                            self.elem_fibres, self.fib_y, self.fib_A, self.eps_p, self.eps_p_trial,
@@ -167,6 +193,22 @@ class Model:
 
     # ---- loads and prescribed motion -------------------------------------------------
     def external_force(self, t, load_factor=1.0, gravity_factor=1.0):
+        """The lumped external force vector: nodal weights and end loads at time `t`.
+
+        Parameters
+        ----------
+        t : float
+            Time (s), for the loads' ramps.
+        load_factor : float, optional
+            Factor on the end loads.
+        gravity_factor : float, optional
+            Factor on the lumped nodal weights (0 where gravity comes from the consistent field).
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            Forces (N) and moments (N m).
+        """
         f = gravity_factor * self.gravity_force
         if self.load_patterns:
             f = f.copy()
@@ -175,7 +217,19 @@ class Model:
         return f
 
     def prescribed_motion(self, t):
-        """Values, rates and second rates of the prescribed (clamped) rotation DOFs."""
+        """Values, rates and second rates of the prescribed (clamped) rotation DOFs.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+
+        Returns
+        -------
+        list of (int, float, float, float)
+            Per clamp: its rotation DOF, angle (rad), rate (rad/s) and acceleration (rad/s^2);
+            a clamp without a rotation history holds its beam's initial angle.
+        """
         out = []
         for dof, clamp in self.prescribed:
             if clamp.rotation is None:
@@ -188,7 +242,24 @@ class Model:
 
     # ---- evaluation and commit -----------------------------------------------------
     def evaluate(self, q, scale=1.0, want_tangent=True):
-        """Internal force at q (into self.f_int) and scale * K into self.band (zeroed first)."""
+        """Internal force at q (into self.f_int) and scale * K into self.band (zeroed first).
+
+        Also writes the trial history (plastic strains, chord angles) and the section buffers.
+
+        Parameters
+        ----------
+        q : ndarray, shape (ndof,)
+            Node positions (m) and tangent angles (rad).
+        scale : float, optional
+            Factor on the tangent stiffness added into the band.
+        want_tangent : bool, optional
+            Assemble the tangent too.
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            ``self.f_int``, the internal force (N, N m).
+        """
         band = self.band if want_tangent else self._no_band
         if want_tangent:
             band[:] = 0.0
@@ -196,21 +267,58 @@ class Model:
         return self.f_int
 
     def inertia(self, q, v, qdd, f, band=None, want_energy=False):
-        """Adds inertia minus gravity into f; M into band if given. Needs evaluate(q) first
-        (it reads that evaluation's chord angles)."""
+        """Add inertia minus gravity into f, and M into band if given; needs evaluate(q) first.
+
+        It reads that evaluation's chord angles.
+
+        Parameters
+        ----------
+        q, v, qdd : ndarray, shape (ndof,)
+            Positions (m, rad), rates and accelerations.
+        f : ndarray, shape (ndof,)
+            Added into (N, N m).
+        band : ndarray, optional
+            The free DOFs' band, M added into it; None for none.
+        want_energy : bool, optional
+            Also write the kinetic energy and gravity potential into ``self.inertia_energies``.
+        """
         want = band is not None
         inertia_force(self.idata, q, v, qdd, f, band if want else self._no_band, self.dof_free,
                       self.bw, want, want_energy)
 
     def gravity_load(self, q):
-        """Consistent gravity forces and moments at q (after evaluate(q))."""
+        """Consistent gravity forces and moments at q (after evaluate(q)).
+
+        Parameters
+        ----------
+        q : ndarray, shape (ndof,)
+            Positions (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            The gravity load of the element's interpolated field (N, N m).
+        """
         f = np.zeros(self.ndof)
         z = np.zeros(self.ndof)
         self.inertia(q, z, z, f)
         return -f
 
     def energies_at(self, q, v):
-        """(kinetic, gravity potential -int mu g.r) at q, v; needs evaluate(q) first."""
+        """The kinetic energy and gravity potential at q, v; needs evaluate(q) first.
+
+        Parameters
+        ----------
+        q, v : ndarray, shape (ndof,)
+            Positions (m, rad) and rates (m/s, rad/s).
+
+        Returns
+        -------
+        kinetic : float
+            Kinetic energy (J).
+        potential : float
+            Gravity potential -int mu g . r dx (J).
+        """
         f = np.zeros(self.ndof)
         z = np.zeros(self.ndof)
         self.inertia(q, v, z, f, want_energy=True)
@@ -222,7 +330,18 @@ class Model:
         self.beta_ref[:] = self.beta_trial
 
     def dense_mass(self, q):
-        """Full consistent mass matrix over all DOFs at q (tests and small studies only)."""
+        """Full consistent mass matrix over all DOFs at q (tests and small studies only).
+
+        Parameters
+        ----------
+        q : ndarray, shape (ndof,)
+            Positions (m, rad).
+
+        Returns
+        -------
+        ndarray, shape (ndof, ndof)
+            M (kg, kg m, kg m^2).
+        """
         self.evaluate(q, want_tangent=False)
         band = np.zeros((self.ndof, 2 * self.ndof - 1))
         z = np.zeros(self.ndof)
@@ -235,7 +354,20 @@ class Model:
         return M
 
     def dense_tangent(self, q):
-        """Full tangent over all DOFs (tests and small studies only)."""
+        """Full tangent over all DOFs (tests and small studies only).
+
+        Parameters
+        ----------
+        q : ndarray, shape (ndof,)
+            Positions (m, rad).
+
+        Returns
+        -------
+        f : ndarray, shape (ndof,)
+            The internal force (N, N m).
+        K : ndarray, shape (ndof, ndof)
+            Its tangent stiffness.
+        """
         saved = (self.dof_free, self.bw, self.band)
         self.dof_free = np.arange(self.ndof, dtype=np.int64)
         self.bw = self.ndof - 1

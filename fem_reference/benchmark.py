@@ -23,14 +23,46 @@ RESOLUTIONS = {
 
 
 def paper_system(n_beams: int, plastic: bool) -> System:
+    """The paper's pendulum of `n_beams` beams, released from horizontal (MODEL.md section 1).
+
+    Parameters
+    ----------
+    n_beams : int
+        1 for the single pendulum, 2 for the double; more make a longer chain.
+    plastic : bool
+        Elastic-perfectly plastic beams (yield stress 5 MPa) instead of elastic ones.
+
+    Returns
+    -------
+    System
+        Beams of 1 m, 4 x 4 mm, steel (E = 210 GPa, 7800 kg/m^3), the first pinned at the
+        origin, each further one hinged to the tip of the one before, under gravity.
+    """
     beams = [Beam(**PAPER_BEAM, yield_stress=5e6 if plastic else None) for _ in range(n_beams)]
     joints = [Pin(0)] + [Hinge(i - 1, i) for i in range(1, n_beams)]
     return System(beams, joints)
 
 
 def run_benchmark(quick: bool = False, duration: float = None, output_interval: float = 1e-3) -> dict:
-    """Returns {case: {...}} with wall_per_simulated_second, newton_iterations,
-    newton_per_step, steps, step_cuts; case names like 'single/elastic/default'."""
+    """Time the single and double pendulums, elastic and elasto-plastic, at each resolution.
+
+    Parameters
+    ----------
+    quick : bool, optional
+        0.2 s runs instead of 1 s, without the refined double pendulum.
+    duration : float, optional
+        Simulated time of each run (s); overrides `quick`'s choice.
+    output_interval : float, optional
+        Output interval of each run (s).
+
+    Returns
+    -------
+    dict
+        ``model``, ``machine`` (CPUs, platform, Python), ``first_run_seconds_incl_compilation``,
+        ``output_interval`` and ``cases``: per case ("single/elastic/default", ...) its status,
+        resolution, simulated and wall seconds, wall_per_simulated_second, steps, Newton
+        iterations (in all, per step, most in a step) and step cuts.
+    """
     duration = duration if duration is not None else (0.2 if quick else 1.0)
     t0 = time.perf_counter()
     simulate(paper_system(2, True), 0.002, 1e-3, FEOptions(elements_per_beam=4))
@@ -69,6 +101,18 @@ def run_benchmark(quick: bool = False, duration: float = None, output_interval: 
 
 
 def format_benchmark(report: dict) -> str:
+    """The benchmark's figures as a text table, one case a row.
+
+    Parameters
+    ----------
+    report : dict
+        What `run_benchmark` returned.
+
+    Returns
+    -------
+    str
+        Columns: case, wall seconds per simulated second, Newton iterations per step, steps.
+    """
     lines = [f"{'case':40s} {'wall/sim s':>10s} {'Newton/step':>11s} {'steps':>8s}"]
     for key, c in report["cases"].items():
         lines.append(f"{key:40s} {c['wall_per_simulated_second']:10.3f} {c['newton_per_step']:11.3f} "

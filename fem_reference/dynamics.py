@@ -20,7 +20,15 @@ BLOCK = 2000       # steps of a block: each step's time is counted from its bloc
 
 
 class BeamProblem:
-    """Loads, prescribed motion and the compiled residual of the beam model."""
+    """Loads, prescribed motion and the compiled residual of the beam model.
+
+    Parameters
+    ----------
+    model : Model
+        The assembled discrete model (``assembly.Model``).
+    probe_data : object
+        The output recorder's buffers (``outputs.make_probe_data``).
+    """
 
     def __init__(self, model: Model, probe_data):
         self.model = model
@@ -35,24 +43,79 @@ class BeamProblem:
         self.scale = scale if scale > 0 else 1.0
 
     def f_ext(self, t):
-        """Nodal end loads at t (gravity is in the residual, consistent with the element)."""
+        """Nodal end loads at t (gravity is in the residual, consistent with the element).
+
+        Parameters
+        ----------
+        t : float
+            Time (s); the last one asked for is cached.
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            The end loads' nodal forces (N) and moments (N m), their ramps applied.
+        """
         if t != self._t_ext:
             self._f_ext = self.model.external_force(t, gravity_factor=0.0)
             self._t_ext = t
         return self._f_ext
 
     def impose(self, t, q, v, qdd):
+        """Set the clamped rotation DOFs to their prescribed angle, rate and acceleration at `t`, in place.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        q, v, qdd : ndarray, shape (ndof,)
+            Positions (m, rad), rates and accelerations, written at the prescribed DOFs.
+        """
         for dof, th, dth, ddth in self.model.prescribed_motion(t):
             q[dof], v[dof], qdd[dof] = th, dth, ddth
 
     def full_residual(self, q, v, qdd, t):
+        """The equations' residual at every DOF: inertia - gravity + internal force - end loads.
+
+        Parameters
+        ----------
+        q, v, qdd : ndarray, shape (ndof,)
+            Positions (m, rad), rates (m/s, rad/s) and accelerations (m/s^2, rad/s^2).
+        t : float
+            Time (s), for the end loads.
+
+        Returns
+        -------
+        ndarray, shape (ndof,)
+            The residual (N, N m); at the fixed DOFs, the reactions.
+        """
         f = np.zeros_like(q)
         beam_residual(self.pdata, q, v, qdd, 0.0, True, f, self.model.band)
         return f - self.f_ext(t)
 
 
 def initial_acceleration(problem, q, v, t):
-    """a0 = M^-1 (F_ext - F_int - velocity terms) at t = 0 (free DOFs; prescribed from their history)."""
+    """The consistent initial acceleration a0 = M^-1 (F_ext - F_int - velocity terms).
+
+    Parameters
+    ----------
+    problem : BeamProblem
+        The problem.
+    q, v : ndarray, shape (ndof,)
+        The initial positions (m, rad) and rates (m/s, rad/s); the prescribed DOFs of ``q`` and
+        ``v`` are set from their history.
+    t : float
+        The initial time (s).
+
+    Returns
+    -------
+    ndarray, shape (ndof,)
+        The accelerations: solved at the free DOFs, prescribed at the clamped ones, 0 elsewhere.
+
+    Raises
+    ------
+    ValueError
+        When the mass matrix is singular.
+    """
     m = problem.model
     qdd = np.zeros_like(q)
     problem.impose(t, q, v, qdd)
@@ -339,6 +402,23 @@ def _retry_with_cuts(run, n_done, dt, max_cuts, stats):
 
 
 def describe(model, options, params):
+    """What a run computed and how, in words, for its metadata.
+
+    Parameters
+    ----------
+    model : Model
+        The assembled discrete model.
+    options : FEOptions
+        The run's options.
+    params : AlphaParameters
+        The generalised-alpha scheme's parameters.
+
+    Returns
+    -------
+    dict
+        formulation, section, section_points, mass, integrator, energy, elements_per_beam, dt
+        and the convergence notes that apply to the system.
+    """
     any_plastic = bool(np.any(model.elem_fibres))
     any_perfect = any(b.yield_stress is not None and b.hardening_modulus == 0.0 for b in model.system.beams)
     notes = ["Angles and deflections converge fast under mesh and step refinement; the midspan "

@@ -20,7 +20,27 @@ import numpy as np
 
 
 def energy_series(E_kin, V, E_elastic, E_plastic, W_ext):
-    """The energy columns of MODEL.md section 4 from the recorded raw quantities."""
+    """The energy columns of MODEL.md section 4 from the recorded raw quantities.
+
+    Parameters
+    ----------
+    E_kin : ndarray, shape (n,)
+        Kinetic energy at each output time (J).
+    V : ndarray, shape (n,)
+        Absolute gravitational potential -int mu g . r dx (J).
+    E_elastic : ndarray, shape (n,)
+        Elastic strain energy (J).
+    E_plastic : ndarray, shape (n,)
+        Plastic work done so far (J).
+    W_ext : ndarray, shape (n,)
+        Work of the end loads and prescribed clamp rotations so far (J).
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n,)
+        E_kin, E_grav (from the initial configuration), E_elastic, E_plastic, E_numerical (what
+        closes the balance) and E_total, in J.
+    """
     E_grav = V - V[0]
     E_mech = E_kin + E_grav + E_elastic + E_plastic
     E_num = E_mech[0] + W_ext - E_mech

@@ -13,7 +13,26 @@ from .api import Clamp, Hinge, Pin
 
 
 def root_joints(system):
-    """Map beam index -> the joint that holds its root (None for a free root)."""
+    """The joint that holds each beam's root.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+
+    Returns
+    -------
+    list of Pin, Hinge, Clamp or None
+        Per beam index, its root's joint; None for a free root.
+
+    Raises
+    ------
+    ValueError
+        For a joint that names a beam the system lacks, a beam with two root joints, or a hinge
+        whose parent is missing or the beam itself.
+    TypeError
+        For a joint that is none of the three kinds.
+    """
     nb = len(system.beams)
     roots = [None] * nb
     for joint in system.joints:
@@ -32,7 +51,23 @@ def root_joints(system):
 
 
 def topological_order(roots):
-    """Beams ordered so that every hinge parent comes before its child."""
+    """Beams ordered so that every hinge parent comes before its child.
+
+    Parameters
+    ----------
+    roots : list of Pin, Hinge, Clamp or None
+        Each beam's root joint (`root_joints`).
+
+    Returns
+    -------
+    list of int
+        The beam indices in that order.
+
+    Raises
+    ------
+    ValueError
+        When hinges form a closed loop.
+    """
     nb = len(roots)
     order, state = [], [0] * nb
 
@@ -53,8 +88,31 @@ def topological_order(roots):
 
 
 def number_dofs(system, n_elements):
-    """Returns node_dofs: list over beams of (n_nodes, 3) global DOF indices,
-    fixed translation DOFs, prescribed rotation DOFs [(dof, clamp)], ndof, order."""
+    """The global DOF numbering of every node, from the joints.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    n_elements : int
+        Elements per beam.
+
+    Returns
+    -------
+    node_dofs : list of ndarray, shape (n_nodes, 3)
+        Per beam, each node's (x, y, theta) DOF indices; a hinge child's root shares its
+        parent's tip translations.
+    fixed : list of int
+        The translation DOFs pins and clamps fix.
+    prescribed : list of (int, Clamp)
+        Each clamped root's rotation DOF and its clamp.
+    ndof : int
+        The number of DOFs.
+    order : list of int
+        The beams in the order numbered (parents first).
+    roots : list
+        Each beam's root joint (`root_joints`).
+    """
     roots = root_joints(system)
     order = topological_order(roots)
     node_dofs = [None] * len(system.beams)
@@ -81,7 +139,37 @@ def number_dofs(system, n_elements):
 
 
 def rigid_initial_state(system, node_dofs, node_x, order, roots, ndof):
-    """Straight beams at the initial absolute angles, velocities of the rigid chain."""
+    """Straight beams at the initial absolute angles, with the velocities of the rigid chain.
+
+    Parameters
+    ----------
+    system : System
+        The system: its initial angles and angular velocities.
+    node_dofs : list of ndarray, shape (n_nodes, 3)
+        Each beam's node DOFs (`number_dofs`).
+    node_x : list of ndarray, shape (n_nodes,)
+        Each beam's nodes' material coordinates (m).
+    order : list of int
+        The beams, parents first.
+    roots : list
+        Each beam's root joint.
+    ndof : int
+        The number of DOFs.
+
+    Returns
+    -------
+    q : ndarray, shape (ndof,)
+        The node positions (m) and tangent angles (rad).
+    v : ndarray, shape (ndof,)
+        Their rates (m/s, rad/s).
+    angles : ndarray, shape (n_beams,)
+        The initial absolute angles (rad).
+
+    Raises
+    ------
+    ValueError
+        When the initial angles or velocities do not give one value per beam.
+    """
     nb = len(system.beams)
     angles = np.zeros(nb) if system.initial_angles is None else np.asarray(system.initial_angles, float)
     omegas = np.zeros(nb) if system.initial_angular_velocities is None else \

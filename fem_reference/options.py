@@ -31,6 +31,25 @@ class OptionError(ValueError):
 
 @dataclass(frozen=True)
 class OptionSpec:
+    """One option: its default, its meaning, and what it may be.
+
+    Parameters
+    ----------
+    default : object
+        The value when none is given.
+    doc : str
+        What the option sets, with its unit.
+    kind : type, optional
+        ``float``, ``int``, ``bool`` or ``str``.
+    choices : tuple of str, optional
+        The values allowed, for an option that is a choice; empty otherwise.
+    minimum : float or None, optional
+        A number's lower bound; None for none.
+    maximum : float or None, optional
+        A number's inclusive upper bound; None for none.
+    exclusive_minimum : bool, optional
+        The lower bound itself is not allowed.
+    """
     default: Any
     doc: str
     kind: type = float
@@ -40,6 +59,14 @@ class OptionSpec:
     exclusive_minimum: bool = False
 
     def allowed(self) -> str:
+        """What the option may be, in words, for messages and the documentation.
+
+        Returns
+        -------
+        str
+            The choices ("consistent / lumped"), "true / false", or "integer" or "number" with
+            its bounds (">= 1, <= 2000").
+        """
         if self.choices:
             return " / ".join(map(str, self.choices))
         if self.kind is bool:
@@ -87,7 +114,25 @@ SPECS: dict[str, OptionSpec] = {
 
 
 def validate_option(key: str, value):
-    """The value in canonical form, or OptionError naming the key and what is allowed."""
+    """The value in canonical form, or OptionError naming the key and what is allowed.
+
+    Parameters
+    ----------
+    key : str
+        An option's name (a key of ``SPECS``).
+    value : object
+        The value given.
+
+    Returns
+    -------
+    int, float, bool or str
+        The value, a whole number given for a float option as a float.
+
+    Raises
+    ------
+    OptionError
+        An unknown key, a value of the wrong type, not finite, or out of its range.
+    """
     if key not in SPECS:
         raise OptionError(key, f"unknown option; known options are {', '.join(sorted(SPECS))}")
     spec = SPECS[key]
@@ -216,7 +261,13 @@ class FEOptions:
 
 
 def documentation() -> str:
-    """A Markdown table of every option, for docs/scenes.md."""
+    """A Markdown table of every option, for docs/scenes.md.
+
+    Returns
+    -------
+    str
+        One row per option: its name, default, allowed values and meaning.
+    """
     rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
     for key, spec in SPECS.items():
         default = str(spec.default).lower() if spec.kind is bool else spec.default

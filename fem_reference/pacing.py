@@ -47,11 +47,30 @@ class Pacer:
         self.size = 1
 
     def steps(self, left: int) -> int:
-        """The steps of the next call, when ``left`` steps remain before the driver stops anyway."""
+        """The steps of the next call, when ``left`` steps remain before the driver stops anyway.
+
+        Parameters
+        ----------
+        left : int
+            The steps that remain.
+
+        Returns
+        -------
+        int
+            The current call size, at most `left` (0 when none remain).
+        """
         return max(0, min(self.size, left))
 
     def took(self, steps: int, seconds: float) -> None:
-        """Note that the last call took ``steps`` steps in ``seconds`` of wall time."""
+        """Note that the last call took ``steps`` steps in ``seconds`` of wall time.
+
+        Parameters
+        ----------
+        steps : int
+            The steps the call took (its failed attempt counted); a call of none changes nothing.
+        seconds : float
+            Its wall time (s).
+        """
         if steps <= 0:
             return
         per_step = seconds / steps
@@ -60,7 +79,22 @@ class Pacer:
 
 
 def timed(call, *args):
-    """``call(*args)`` and the wall time it took, in seconds."""
+    """``call(*args)`` and the wall time it took, in seconds.
+
+    Parameters
+    ----------
+    call : callable
+        The function, usually a compiled one.
+    *args
+        Its arguments.
+
+    Returns
+    -------
+    out : object
+        What the call returned.
+    seconds : float
+        Its wall time (s).
+    """
     start = time.perf_counter()
     out = call(*args)
     return out, time.perf_counter() - start
@@ -73,6 +107,11 @@ class Reports:
     ``interval`` or more after the last report: after every call of about ``TARGET`` s, and every
     ``interval`` s where calls are shorter. A stop asked for in a report is then honoured within
     about ``TARGET`` seconds, at the cost of a few reports a second.
+
+    Parameters
+    ----------
+    interval : float, optional
+        The wall time between reports (s); ``REPORT_INTERVAL`` if not given.
     """
 
     def __init__(self, interval: float | None = None):
@@ -80,6 +119,13 @@ class Reports:
         self.last = time.perf_counter()
 
     def due(self) -> bool:
+        """Whether ``interval`` s or more have passed since the last report.
+
+        Returns
+        -------
+        bool
+            True when a report is due.
+        """
         return time.perf_counter() - self.last >= self.interval
 
     def made(self) -> None:

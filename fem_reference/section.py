@@ -11,6 +11,27 @@ def fibre_layout(width: float, height: float, n_fibres: int):
     so sum A y^2 = b h^3/12 exactly (elastic stiffness equals the closed form)
     and, as no layer straddles y = 0, sum A |y| = b h^2/4 (the fully plastic
     moment is exact). Odd n: midpoint layers (sum A y^2 low by a factor 1 - 1/n^2).
+
+    Parameters
+    ----------
+    width : float
+        Section width b (m).
+    height : float
+        Section height h (m).
+    n_fibres : int
+        Number of fibres through the height.
+
+    Returns
+    -------
+    y : ndarray, shape (n_fibres,)
+        The fibres' heights from the centroid, increasing (m).
+    area : ndarray, shape (n_fibres,)
+        Each fibre's area, b h / n_fibres (m^2).
+
+    Raises
+    ------
+    ValueError
+        When n_fibres is below 1.
     """
     if n_fibres < 1:
         raise ValueError("need at least one fibre")
@@ -29,8 +50,40 @@ def fibre_layout(width: float, height: float, n_fibres: int):
 
 
 def plastic_moment(width, height, yield_stress):
+    """The fully plastic moment of a b x h rectangle, sigma_y b h^2 / 4.
+
+    Parameters
+    ----------
+    width : float
+        Section width b (m).
+    height : float
+        Section height h (m).
+    yield_stress : float
+        Yield stress sigma_y (Pa).
+
+    Returns
+    -------
+    float
+        The moment (N m).
+    """
     return yield_stress * width * height ** 2 / 4.0
 
 
 def yield_moment(width, height, yield_stress):
+    """The moment at first yield of a b x h rectangle, sigma_y b h^2 / 6.
+
+    Parameters
+    ----------
+    width : float
+        Section width b (m).
+    height : float
+        Section height h (m).
+    yield_stress : float
+        Yield stress sigma_y (Pa).
+
+    Returns
+    -------
+    float
+        The moment (N m).
+    """
     return yield_stress * width * height ** 2 / 6.0

@@ -20,7 +20,20 @@ DISSIPATION = 0.05         # the integrator's dissipation / energy exchanged, wh
 
 
 def conserves_energy(system, duration: float) -> bool:
-    """No clamp turned during ``duration`` by its prescribed rotation, and no end load ramping."""
+    """Whether energy is conserved: no clamp turns during ``duration``, and no end load ramps.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    duration : float
+        The run's length (s); each clamp's rotation rate is sampled at 33 times over it.
+
+    Returns
+    -------
+    bool
+        True when the energy balance judges the integrator alone.
+    """
     times = np.linspace(0.0, duration, 33)
     turned = any(getattr(j, "rotation", None) is not None and any(abs(j.rotation(t)[1]) > 0 for t in times)
                  for j in system.joints)
@@ -28,7 +41,22 @@ def conserves_energy(system, duration: float) -> bool:
 
 
 def first_violation(t, series: dict, conserving: bool) -> str:
-    """"valid", or "invalid from t = ... s: <quantity> = <value> exceeds its limit <limit>"."""
+    """The run's validity in words: the first stated limit exceeded, if any.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Output times (s).
+    series : dict of str to ndarray, shape (n,)
+        The recorded columns (with ``W_ext`` where recorded).
+    conserving : bool
+        Whether the run conserves energy (`conserves_energy`), so that its dissipation is judged.
+
+    Returns
+    -------
+    str
+        "valid", or "invalid from t = ... s: <quantity> = <value> exceeds its limit <limit>".
+    """
     found = first_violation_record(t, series, conserving)
     if found is None:
         return "valid"
@@ -37,7 +65,26 @@ def first_violation(t, series: dict, conserving: bool) -> str:
 
 
 def first_violation_record(t, series: dict, conserving: bool) -> dict | None:
-    """The first stated limit exceeded, as data (t, quantity, value, limit), or None."""
+    """The first stated limit exceeded, as data, or None.
+
+    The limits: a probe fibre's plastic strain above ``PLASTIC_STRAIN`` (small strains), and,
+    where energy is conserved, the integrator's dissipation above ``DISSIPATION`` of the energy
+    exchanged (once that is a tenth of its largest).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Output times (s).
+    series : dict of str to ndarray, shape (n,)
+        The recorded columns (with ``W_ext`` where recorded).
+    conserving : bool
+        Whether the run conserves energy (`conserves_energy`).
+
+    Returns
+    -------
+    dict or None
+        ``{"t", "quantity", "value", "limit"}`` of the earliest limit exceeded; None when none is.
+    """
     found = []
     for name, x in series.items():
         if name.startswith("eps_p_"):

@@ -49,6 +49,16 @@ def xdmf_files(result, stem, stride: int = 1) -> dict[str, bytes]:
         must be written side by side under these names.
     stride : int
         Keep every stride-th snapshot (and the last).
+
+    Returns
+    -------
+    dict of str to bytes
+        The two files' contents by name.
+
+    Raises
+    ------
+    ValueError
+        When the result holds no snapshots.
     """
     snaps = result.snapshots
     if not snaps or len(snaps["t"]) == 0:

@@ -34,6 +34,8 @@ from numpydoc.validate import validate
 
 # The packages (or modules) whose public surface passes; a new module joins the list when it does.
 PUBLIC = ["fem_reference", "rigid_model",
+          *(f"fem_reference.{m}" for m in ("api", "assembly", "benchmark", "dynamics", "energy", "joints", "mesh",
+                                           "options", "pacing", "section", "static", "validity", "xdmf")),
           *(f"rigid_model.{m}" for m in ("api", "chain", "dynamics", "integration", "options", "outputs",
                                          "rotation", "statics", "system")),
           "comparisons.chart_style", "comparisons.html_pages", "comparisons.registry",
@@ -138,8 +140,8 @@ def _methods(cls):
             yield name, inspect.unwrap(member.__func__)
         elif isinstance(member, property):
             yield name, member
-        elif (documented := _documented(member)) is not None:
-            yield name, documented
+        elif not inspect.isclass(member) and (documented := _documented(member)) is not None:
+            yield name, documented    # a class here is a field's default value (``kind: type = float``)
 
 
 def public_objects(entry):
