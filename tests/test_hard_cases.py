@@ -43,6 +43,15 @@ def constructed_run(leak_from=None, flag=None, status="ok", until=1.0, model="mo
                                                                  "its limit 0.1")
 
 
+def failed_at(t_fail):
+    """A run that stops at ``t_fail`` with its failure as its violation (a reason, no stated limit):
+    what the models record when they fail before any limit is exceeded."""
+    run = constructed_run(status="failed: Newton did not converge", until=t_fail)
+    run.violation = {"t": t_fail, "reason": "Newton did not converge"}
+    run.validity = f"invalid from t = {t_fail} s: Newton did not converge"
+    return run
+
+
 def hard_page(title, expect, judged, reference=None):
     from dataclasses import replace
     from comparisons.report.pages import ScenePage
@@ -57,26 +66,30 @@ def test_the_hard_cases_table_says_whether_each_case_behaved_as_it_declares():
     """A run flagged at 0.5 s that leaks energy only after it (its balance closed to round-off before,
     so the bound of 1e-9 of the energy exchanged is met up to the flag, and far exceeded over the whole
     run: 10 W x 0.5 s against 1.62 J exchanged) is as expected when the case declares "flagged", and
-    unexpected when it declares "valid"; a run that stops without a flag, or one that stays valid
-    but leaks within its span, is unexpected; only the unexpected rows are red."""
+    unexpected when it declares "valid"; a run that stops without a flag (none, or only its failure
+    recorded), or one that stays valid but leaks within its span, is unexpected; only the unexpected
+    rows are red."""
     from comparisons.report.pages import hard_cases_html, unexpected_hard_cases
     flagged = constructed_run(leak_from=FLAG, flag=FLAG)
     pages = [hard_page("flagged as declared", "flagged", flagged),
              hard_page("declared valid, flagged", "valid", flagged),
              hard_page("stopped unflagged", "flagged", constructed_run(status="failed: Newton", until=0.8)),
-             hard_page("valid but leaking", "valid", constructed_run(leak_from=0.2))]
+             hard_page("valid but leaking", "valid", constructed_run(leak_from=0.2)),
+             hard_page("its failure recorded, no flag before", "flagged", failed_at(0.8))]
     c = pages[0].comparison
     assert c.valid_until == FLAG and c.passed
     assert compare_results(pages[0].scene, constructed_run(leak_from=FLAG), constructed_run(model="fem")).failures
     assert c.energy["modal"].relative < 1e-12                 # round-off, up to the flag
     table = hard_cases_html(pages)
     rows = table.split("<tr")[2:]                             # after the header
-    assert len(rows) == 4
+    assert len(rows) == 5
     assert rows[0].startswith(' class="pass"') and "as expected" in rows[0] and "unexpected" not in rows[0]
     for row in rows[1:]:
         assert row.startswith(' class="fail"') and "unexpected" in row, row
     assert "expected valid" in rows[1] and "without leaving its validity" in rows[2] and "not met" in rows[3]
-    assert unexpected_hard_cases(pages) == ["declared valid, flagged", "stopped unflagged", "valid but leaking"]
+    assert "without leaving its validity" in rows[4]
+    assert unexpected_hard_cases(pages) == ["declared valid, flagged", "stopped unflagged", "valid but leaking",
+                                            "its failure recorded, no flag before"]
 
 
 def test_report_hard_exits_1_on_an_unexpected_case(tmp_path, monkeypatch, capsys):

@@ -40,13 +40,20 @@ class Outcome:
         return self.expected is not None and self.observed == self.expected and self.bounds_met
 
 
+def stated_flag(run) -> float | None:
+    """Where ``run`` exceeded one of its model's stated limits, or None: a violation that only
+    records a failure (a "reason", no quantity) is the failure itself, not a flag before it."""
+    v = getattr(run, "violation", None)
+    return float(v["t"]) if v is not None and v.get("quantity") else None
+
+
 def observed(judged, reference) -> tuple[str, str]:
     """("valid" | "flagged" | "stopped unflagged", in words) of two runs of one scene."""
-    runs = list(zip((getattr(r, "model", None) or m for r, m in zip((judged, reference), registry.compared_pair())),
-                    (judged, reference)))
+    names = [getattr(r, "model", None) or m for r, m in zip((judged, reference), registry.compared_pair())]
+    runs = list(zip(names, (judged, reference)))
     for name, r in runs:
         if r.status != "ok":
-            flag = invalid_from(r)
+            flag = stated_flag(r)
             reached = float(r.t[-1]) if len(r.t) else 0.0
             if flag is None or flag > reached:
                 return "stopped unflagged", f"{registry.title(name)} stopped ({r.status}) without leaving its validity first"
