@@ -37,6 +37,43 @@ ElementData = namedtuple("ElementData", [
     "elem_dofs", "L0", "beta_ref", "B1", "B2", "secw", "elem_EA", "elem_EI", "elem_E",
     "elem_H", "elem_sy", "elem_fibres", "fib_y", "fib_A", "eps_p_n", "eps_p_trial",
     "sec_eps0", "sec_kappa", "sec_M", "beta_out", "dof_free", "bw", "energies"])
+ElementData.__doc__ = """The element arrays the compiled kernels read, shared by reference with ``assembly.Model``.
+
+Parameters
+----------
+elem_dofs : ndarray of int64, shape (ne, 6)
+    Each element's global DOFs (x1, y1, theta1, x2, y2, theta2).
+L0 : ndarray, shape (ne,)
+    Undeformed element lengths (m).
+beta_ref : ndarray, shape (ne,)
+    Committed chord angles (rad).
+B1, B2 : ndarray, shape (ne, nq)
+    Curvature per unit local end rotation at each section (1/m).
+secw : ndarray, shape (ne, nq)
+    Section weights w_q L_e (m).
+elem_EA, elem_EI : ndarray, shape (ne,)
+    Axial (N) and bending (N m^2) stiffness of each element's section.
+elem_E, elem_H, elem_sy : ndarray, shape (ne,)
+    Young's modulus, hardening modulus and yield stress (Pa; inf where elastic).
+elem_fibres : ndarray of bool, shape (ne,)
+    Integrate the section through its fibres (plastic) instead of in closed form (elastic).
+fib_y, fib_A : ndarray, shape (ne, nf)
+    Fibre heights from the centroid (m) and areas (m^2).
+eps_p_n, eps_p_trial : ndarray, shape (ne, nq, nf)
+    Committed and trial plastic strains of every fibre.
+sec_eps0, sec_kappa, sec_M : ndarray, shape (ne, nq)
+    Each section's axial strain, curvature (1/m) and bending moment int sigma y dA (N m), of the
+    last evaluation.
+beta_out : ndarray, shape (ne,)
+    Trial chord angles of the last evaluation (rad).
+dof_free : ndarray of int64, shape (ndof,)
+    Band row of each DOF, -1 where fixed.
+bw : int
+    Half bandwidth of the free DOFs' band matrix.
+energies : ndarray, shape (2,)
+    Elastic strain energy and the trial's plastic work relative to the committed plastic
+    strains (J), of the last evaluation.
+"""
 
 
 @njit(cache=True)

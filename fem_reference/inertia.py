@@ -32,9 +32,50 @@ from .banded import scatter_element
 InertiaData = namedtuple("InertiaData", ["elem_dofs", "L0", "mu", "xi", "wq", "gravity",
                                          "rot_mass", "beta", "energies", "lumped", "node_mass",
                                          "node_weight"])
+InertiaData.__doc__ = """The arrays the compiled inertia and gravity kernel reads.
+
+Parameters
+----------
+elem_dofs : ndarray of int64, shape (ne, 6)
+    Each element's global DOFs (x1, y1, theta1, x2, y2, theta2).
+L0 : ndarray, shape (ne,)
+    Undeformed element lengths (m).
+mu : ndarray, shape (ne,)
+    Mass per unit length of each element (kg/m).
+xi, wq : ndarray, shape (ng,)
+    Gauss-Legendre points and weights on [0, 1] for the element integrals.
+gravity : ndarray, shape (2,)
+    Acceleration of gravity (m/s^2).
+rot_mass : ndarray, shape (ndof,)
+    Lumped section rotary inertia rho I per node at the rotation DOFs (kg m^2), zero without it.
+beta : ndarray, shape (ne,)
+    The chord angles of the last evaluation of the internal force (rad).
+energies : ndarray, shape (2,)
+    Kinetic energy and gravity potential -int mu g . r dx (J), written when asked.
+lumped : bool
+    Row-sum lumped mass in global coordinates instead of the consistent inertia.
+node_mass : ndarray, shape (ndof,)
+    Lumped translational mass of each DOF (kg), zero at the rotations.
+node_weight : ndarray, shape (ndof,)
+    Lumped nodal weights (N).
+"""
 
 
 def gauss_legendre_01(n):
+    """Gauss-Legendre points and weights on [0, 1].
+
+    Parameters
+    ----------
+    n : int
+        The number of points; the rule is exact for polynomials of degree 2n - 1.
+
+    Returns
+    -------
+    x : ndarray, shape (n,)
+        The points, increasing, in (0, 1).
+    w : ndarray, shape (n,)
+        Their weights, summing to 1.
+    """
     x, w = np.polynomial.legendre.leggauss(n)
     return 0.5 * (x + 1.0), 0.5 * w
 

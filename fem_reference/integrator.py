@@ -37,6 +37,15 @@ from .problem import beam_residual as residual
 
 @dataclass
 class AlphaParameters:
+    """The generalised-alpha scheme's parameters (Chung & Hulbert 1993).
+
+    Parameters
+    ----------
+    alpha_m, alpha_f : float
+        The weights of the previous step in the pseudo acceleration's recurrence.
+    gamma, beta : float
+        Newmark's parameters of the update of velocities and positions.
+    """
     alpha_m: float
     alpha_f: float
     gamma: float
@@ -44,6 +53,25 @@ class AlphaParameters:
 
     @classmethod
     def from_rho_inf(cls, rho_inf: float) -> "AlphaParameters":
+        """The second-order scheme of spectral radius `rho_inf` at infinite frequency.
+
+        Parameters
+        ----------
+        rho_inf : float
+            In [0, 1]: 1 dissipates nothing (the trapezoidal rule), 0 damps the highest
+            frequencies out in one step.
+
+        Returns
+        -------
+        AlphaParameters
+            alpha_m = (2 rho - 1) / (rho + 1), alpha_f = rho / (rho + 1), gamma = 1/2 - alpha_m +
+            alpha_f, beta = (gamma + 1/2)^2 / 4.
+
+        Raises
+        ------
+        ValueError
+            When rho_inf is outside [0, 1].
+        """
         if not 0.0 <= rho_inf <= 1.0:
             raise ValueError("rho_inf must lie in [0, 1]")
         am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
@@ -53,6 +81,13 @@ class AlphaParameters:
         return cls(am, af, gamma, beta)
 
     def scheme(self) -> "Scheme":
+        """The parameters as the compiled stepping takes them.
+
+        Returns
+        -------
+        Scheme
+            The same four numbers.
+        """
         return Scheme(self.alpha_m, self.alpha_f, self.gamma, self.beta)
 
 
@@ -70,14 +105,115 @@ StepLoads = namedtuple("StepLoads", ["base", "patterns", "factors", "prescribed_
 NewtonWork = namedtuple("NewtonWork", ["band", "f_res", "rhs", "f_ext", "power_new", "power_prev"])
 Counters = namedtuple("Counters", ["steps", "newton_iterations", "max_newton_in_step", "external_work",
                                    "last_residual"])
+Scheme.__doc__ = """The generalised-alpha parameters, as the compiled stepping reads them.
+
+Parameters
+----------
+alpha_m, alpha_f, gamma, beta : float
+    As in ``AlphaParameters``.
+"""
+NewtonSettings.__doc__ = """When a step's Newton iteration has converged, and when it gives up.
+
+Parameters
+----------
+residual_tol : float
+    Converged when the largest residual of the free DOFs is below it (N, N m).
+increment_tol : float
+    Converged when the correction asked for moves no DOF by more (m, rad).
+max_iterations : int
+    Iterations before the step counts as not converged.
+"""
+State.__doc__ = """The state of the stepping, every array over all DOFs.
+
+Parameters
+----------
+q : ndarray, shape (ndof,)
+    Node positions (m) and tangent angles (rad).
+v : ndarray, shape (ndof,)
+    Their rates (m/s, rad/s).
+qdd : ndarray, shape (ndof,)
+    The true acceleration, which satisfies the equations of motion (m/s^2, rad/s^2).
+a : ndarray, shape (ndof,)
+    The scheme's pseudo acceleration.
+"""
+StepLoads.__doc__ = """The loads and prescribed motion at the end of each step of a compiled call.
+
+The nodal loads of step s are base + sum_l factors[s, l] patterns[l].
+
+Parameters
+----------
+base : ndarray, shape (ndof,)
+    The constant nodal loads (N, N m).
+patterns : ndarray, shape (n_loads, ndof)
+    Each end load's nodal pattern at full size.
+factors : ndarray, shape (n_steps, n_loads)
+    Each load's ramp factor at the end of each step.
+prescribed_dofs : ndarray of int64, shape (k,)
+    The clamped rotation DOFs.
+prescribed : ndarray, shape (n_steps, 3, k)
+    Their angle (rad), rate (rad/s) and acceleration (rad/s^2) at the end of each step.
+"""
+NewtonWork.__doc__ = """The Newton iteration's work arrays, kept between steps.
+
+Parameters
+----------
+band : ndarray, shape (n_free, 2 bw + 1)
+    The iteration matrix M + c K over the free DOFs, factored in place.
+f_res : ndarray, shape (ndof,)
+    The residual of all DOFs (N, N m).
+rhs : ndarray, shape (n_free,)
+    The free DOFs' right-hand side.
+f_ext : ndarray, shape (ndof,)
+    The nodal loads of the step.
+power_new, power_prev : ndarray, shape (ndof,)
+    The generalised forces doing external work at the step's end and at its start (loads at free
+    DOFs, the residual force at prescribed ones), for the trapezoidal external work.
+"""
+Counters.__doc__ = """Counts of the compiled stepping, each a one-element array advanced in place.
+
+Parameters
+----------
+steps : ndarray of int64, shape (1,)
+    Steps completed.
+newton_iterations : ndarray of int64, shape (1,)
+    Newton iterations in all.
+max_newton_in_step : ndarray of int64, shape (1,)
+    The most iterations a converged step took.
+external_work : ndarray, shape (1,)
+    Work of the end loads and prescribed clamp rotations so far (J).
+last_residual : ndarray, shape (1,)
+    The residual norm of the last Newton iteration (N, N m).
+"""
 
 
 def counters() -> Counters:
-    """Each counter a one-element array, advanced in place by the compiled stepping."""
+    """Each counter a one-element array, advanced in place by the compiled stepping.
+
+    Returns
+    -------
+    Counters
+        All counters at zero.
+    """
     return Counters(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1), np.zeros(1))
 
 
 def newton_work(band, n_dof, n_free) -> NewtonWork:
+    """The Newton iteration's work arrays, zeroed, around the model's band matrix.
+
+    Parameters
+    ----------
+    band : ndarray, shape (n_free, 2 bw + 1)
+        The band matrix to assemble and factor in.
+    n_dof : int
+        The number of DOFs.
+    n_free : int
+        The number of free DOFs.
+
+    Returns
+    -------
+    NewtonWork
+        The arrays.
+    """
     return NewtonWork(band, np.zeros(n_dof), np.zeros(n_free), np.zeros(n_dof), np.zeros(n_dof), np.zeros(n_dof))
 
 

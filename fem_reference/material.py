@@ -24,7 +24,30 @@ def return_map(eps, eps_p_n, E, H, sigma_y):
 
 
 def return_map_array(eps, eps_p_n, E, H, sigma_y):
-    """numpy version, used by tests as an independent check of the compiled one."""
+    """The return map over arrays of fibres, in numpy: the tests' independent check of the compiled one.
+
+    Parameters
+    ----------
+    eps : array_like
+        Total strains.
+    eps_p_n : array_like
+        Committed plastic strains, of the shape of `eps`.
+    E : float
+        Young's modulus (Pa).
+    H : float
+        Linear kinematic hardening modulus (Pa); 0 is perfect plasticity.
+    sigma_y : float
+        Yield stress (Pa).
+
+    Returns
+    -------
+    sigma : ndarray
+        Stresses (Pa).
+    eps_p : ndarray
+        Updated plastic strains.
+    tangent : ndarray
+        Algorithmic tangent d sigma / d eps (Pa): E where elastic, E H / (E + H) where plastic.
+    """
     eps = np.asarray(eps, float)
     eps_p_n = np.asarray(eps_p_n, float)
     xi = E * (eps - eps_p_n) - H * eps_p_n

@@ -26,17 +26,81 @@ ProbeData = namedtuple("ProbeData", [
     "eps_p_bot", "eps_p_top", "plastic_work", "w_elem", "w_xi",
     # output buffers
     "rows", "snap_q", "snap_eps_max", "snap_eps_top", "snap_eps_bot", "count", "scratch"])
+ProbeData.__doc__ = """What the output recorder tracks and the buffers it fills (`make_probe_data`).
+
+Parameters
+----------
+chord_ref : ndarray, shape (nb,)
+    Each beam's chord angle, tracked from its last accepted value (rad).
+root, tip : ndarray of int64, shape (nb, 2)
+    The translation DOFs of each beam's root and tip nodes.
+pe, pk : ndarray of int64, shape (nb, P, 2)
+    Element and section of the two entries that give each probe's section state.
+pw : ndarray, shape (nb, P, 2)
+    Their weights (`probe_sections`).
+half : ndarray, shape (nb,)
+    Half of each beam's section height (m).
+E, H, sy : ndarray, shape (nb,)
+    Young's modulus, hardening modulus and yield stress of each beam (Pa; inf where elastic).
+plastic : ndarray of bool, shape (nb,)
+    Whether each beam's fibres are plastic.
+eps_p_bot, eps_p_top : ndarray, shape (nb, P)
+    The plastic strains of the probe fibres at y = -h/2 and +h/2.
+plastic_work : ndarray, shape (1,)
+    Plastic work done so far (J).
+w_elem : ndarray of int64, shape (nb, P)
+    The element holding each probe's material point.
+w_xi : ndarray, shape (nb, P)
+    Its local coordinate in [0, 1] (`probe_element`).
+rows : ndarray, shape (n_out, 1 + (4 + 4 P) nb + 5)
+    The recorded rows (`record_outputs`).
+snap_q : ndarray, shape (n_snap, ndof)
+    The state at each recorded row, when snapshots are kept (else n_snap = 0).
+snap_eps_max, snap_eps_top, snap_eps_bot : ndarray, shape (n_snap, ne, nq)
+    Each section's largest |eps_p| over its fibres, and its top and bottom fibres' eps_p.
+count : ndarray of int64, shape (1,)
+    The rows recorded so far.
+scratch : ndarray, shape (ndof,)
+    Work array.
+"""
 
 
 def beam_columns(n_probes):
-    """theta, omega, four per probe, then the tip's global x, y."""
+    """The number of columns per beam: theta, omega, four per probe, then the tip's global x, y.
+
+    Parameters
+    ----------
+    n_probes : int
+        The number of probes.
+
+    Returns
+    -------
+    int
+        4 + 4 n_probes.
+    """
     return 4 + 4 * n_probes
 
 
 def probe_sections(model, b, x):
-    """Two (element, section, weight) entries giving the section state at material x of
-    beam b: the sections sitting at x (averaged when x is a node between two elements),
-    else linear interpolation between the neighbouring sections of x's element."""
+    """Two (element, section, weight) entries giving the section state at material x of beam b.
+
+    The sections sitting at x (averaged when x is a node between two elements), else linear
+    interpolation between the neighbouring sections of x's element.
+
+    Parameters
+    ----------
+    model : Model
+        The discrete model (``assembly.Model``).
+    b : int
+        The beam's index.
+    x : float
+        The material coordinate (m).
+
+    Returns
+    -------
+    list of (int, int, float)
+        Two entries of global element index, section index and weight; the weights sum to 1.
+    """
     ne = model.n_el_beam
     sl = slice(b * ne, (b + 1) * ne)
     xs = model.sec_x[sl]
@@ -55,6 +119,24 @@ def probe_sections(model, b, x):
 
 
 def probe_element(model, b, x):
+    """The element holding material point x of beam b, and x's local coordinate in it.
+
+    Parameters
+    ----------
+    model : Model
+        The discrete model.
+    b : int
+        The beam's index.
+    x : float
+        The material coordinate (m).
+
+    Returns
+    -------
+    element : int
+        The global element index.
+    xi : float
+        The local coordinate, in [0, 1].
+    """
     x_nodes = model.node_x[b]
     e = int(np.clip(np.searchsorted(x_nodes, x) - 1, 0, model.n_el_beam - 1))
     xi = (x - x_nodes[e]) / (x_nodes[e + 1] - x_nodes[e])
@@ -62,7 +144,23 @@ def probe_element(model, b, x):
 
 
 def normalise_probes(probes):
-    """Sorted unique fractions of the beam length, always including 0.5."""
+    """Sorted unique fractions of the beam length, always including 0.5.
+
+    Parameters
+    ----------
+    probes : iterable of float
+        Probe positions as fractions of the beam length.
+
+    Returns
+    -------
+    tuple of float
+        The positions, 0.5 among them, sorted, each once.
+
+    Raises
+    ------
+    ValueError
+        For a position outside [0, 1].
+    """
     probes = tuple(sorted(set((0.5,) + tuple(float(p) for p in probes))))
     for p in probes:
         if not 0.0 <= p <= 1.0:
@@ -71,6 +169,24 @@ def normalise_probes(probes):
 
 
 def make_probe_data(model, n_out, keep_snapshots, probes=(0.5,)):
+    """The output recorder's data and buffers for a run of at most `n_out` rows.
+
+    Parameters
+    ----------
+    model : Model
+        The discrete model.
+    n_out : int
+        The rows the buffers hold.
+    keep_snapshots : bool
+        Also keep the state and section plastic strains at every row.
+    probes : sequence of float, optional
+        Probe positions as fractions of the beam length (`normalise_probes`).
+
+    Returns
+    -------
+    ProbeData
+        The probes located, the buffers zeroed, the chord angles at their initial values.
+    """
     nb = len(model.system.beams)
     P = len(probes)
     pe = np.zeros((nb, P, 2), dtype=np.int64)
@@ -201,9 +317,23 @@ def record_outputs(pdata, q, v, qdd, t, ext_work):
 
 
 def column_names(n_beams, probes=(0.5,)):
-    """MODEL.md section 4 names; an extra probe at fraction x adds w_at_x_i, M_at_x_i,
-    eps_p_bot_at_x_i and eps_p_top_at_x_i (the modal model's naming); x_tip_i, y_tip_i are the
-    global position of beam i's second end."""
+    """The MODEL.md section 4 column names of a run.
+
+    An extra probe at fraction x adds w_at_x_i, M_at_x_i, eps_p_bot_at_x_i and eps_p_top_at_x_i
+    (the modal model's naming); x_tip_i, y_tip_i are the global position of beam i's second end.
+
+    Parameters
+    ----------
+    n_beams : int
+        The number of beams.
+    probes : sequence of float, optional
+        Probe positions as fractions of the beam length.
+
+    Returns
+    -------
+    list of str
+        Every beam's columns in the order of the recorded rows, then the energies.
+    """
     names = []
     for i in range(1, n_beams + 1):
         names += [f"theta_{i}", f"omega_{i}"]

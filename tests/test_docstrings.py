@@ -34,8 +34,10 @@ from numpydoc.validate import validate
 
 # The packages (or modules) whose public surface passes; a new module joins the list when it does.
 PUBLIC = ["fem_reference", "rigid_model",
-          *(f"fem_reference.{m}" for m in ("api", "assembly", "benchmark", "dynamics", "energy", "joints", "mesh",
-                                           "options", "pacing", "section", "static", "validity", "xdmf")),
+          # banded and problem hold compiled kernels only: nothing public to judge
+          *(f"fem_reference.{m}" for m in ("api", "assembly", "benchmark", "corotational", "dynamics", "energy",
+                                           "inertia", "integrator", "joints", "material", "mesh", "options",
+                                           "outputs", "pacing", "section", "static", "validity", "xdmf")),
           *(f"rigid_model.{m}" for m in ("api", "chain", "dynamics", "integration", "options", "outputs",
                                          "rotation", "statics", "system")),
           "comparisons.chart_style", "comparisons.html_pages", "comparisons.registry",
