@@ -10,3 +10,10 @@ py=${PYTHON:-.venv/bin/python}
 "$py" benchmarks/bench_startup.py
 "$py" benchmarks/study_figures.py
 "$py" benchmarks/regress_margins.py
+# the documentation site, its gallery executed (docs/_build/html): prints the build's wall time
+"$py" - <<'PY'
+import subprocess, sys, time
+started = time.perf_counter()
+subprocess.run([sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", "docs", "docs/_build/html"], check=True)
+print(f"documentation site, gallery executed: built in {time.perf_counter() - started:.1f} s (docs/_build/html)")
+PY
