@@ -51,10 +51,12 @@ PUBLIC = ["fem_reference", "rigid_model",
           "comparisons.scenes.catalogue", "comparisons.scenes.histories"]
 
 # The checks a docstring must pass, and why. The others numpydoc offers are style or editorial
-# choices left to the writer: an extended summary, See Also, Examples (ES01, SA01, EX01), the
-# whitespace around the quotes (GL01, GL02, GL03), a named single return (RT02: a name carries the
-# quantity and its unit), and the capital letter and full stop of parameter and return descriptions
-# (PR08, PR09, RT04, RT05).
+# choices left to the writer: an extended summary, See Also and its entries' punctuation, Examples
+# (ES01, SA01..SA04, EX01), the whitespace around the quotes and tabs (GL01, GL02, GL03, GL05), where
+# a deprecation note goes (GL09), a summary in the imperative (SS05: the project also writes summaries
+# as noun phrases, "The drift of a run's total energy."), a named single return (RT02: a name carries
+# the quantity and its unit), the spelling of types (PR05, PR06), and the capital letter and full
+# stop of parameter and return descriptions (PR08, PR09, RT04, RT05).
 REQUIRED = {
     "GL08": "a docstring exists",
     "GL06": "only numpydoc's sections: an unknown one renders as plain text, or not at all",
