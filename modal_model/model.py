@@ -108,6 +108,8 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     # one layer sits on the neutral axis and carries no bending plastic strain: nothing to alias
     if any(plastic) and n2 > 1 and n1 <= lay.n_transverse:
         raise OptionError("grid", too_few_columns(n1, lay.n_transverse))
+    if any(plastic) and n2 > 1 and opts.local_functions and n1 % (2 * opts.local_functions):
+        raise OptionError("grid", columns_off_the_knots(n1, opts.local_functions))
     nq = opts.gauss_points if level == stiffening.FULL else 1
     # the full kinematics' rule: with local functions a composite one, of as many nodes on every beam
     xq_unit = (ShapeFunctions(1.0, lay.n_axial, opts.transverse_modes, opts.axial_family, opts.transverse_family,
@@ -216,6 +218,22 @@ def too_few_columns(n1: int, modes: int) -> str:
             f"column midpoints alias the products of the highest modes and a yielding section turns "
             f"unstable); give n1 > transverse_modes ({modes + 1} or more; about 8 per mode resolve a "
             f"plastic zone), or fewer transverse modes")
+
+
+def columns_off_the_knots(n1: int, local: int) -> str:
+    """Why n1 cell columns cannot carry ``local`` local functions, and what to give instead.
+
+    The local functions' curvature is piecewise linear with knots at (j + 1/2) l / N; a cell column
+    that holds a knot samples the curvature's peak at its midpoint, which overestimates the integral of
+    its square, so a fully yielded section's tangent exceeds the elastic stiffness and the run diverges
+    (the elasto-plastic pendulum with 10 modes: step collapse by 0.03 s for N = 8 on 40 columns and N = 16
+    on 80, a valid run on 32, 48, 64 and 96; docs/bases.md). With n1 a multiple of 2 N every knot is a
+    cell boundary and the curvature is linear within each cell, whose midpoint rule then underestimates.
+    """
+    return (f"[{n1}, n2]: {n1} cell columns put the knots of {local} local functions inside cells, where the "
+            f"midpoint rule overestimates their curvature and a yielding section turns unstable; give n1 a "
+            f"multiple of 2 * local_functions = {2 * local} (the next is {2 * local * -(-n1 // (2 * local))}), "
+            f"or another number of local functions")
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:

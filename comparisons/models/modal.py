@@ -119,7 +119,10 @@ class ModalModel(Model):
 
     def study_presets(self):
         return {"modes": ("a sparse design around the scene's own options: modes, grid, stiffening, axial "
-                          "treatment, tolerances, one factor at a time", modes_design)}
+                          "treatment, tolerances, one factor at a time", modes_design),
+                "basis": ("the basis beside the paper's modes: transverse modes 3 / 6 / 10 against static "
+                          "correction off / on against local functions 0 / 4 / 8 / 16, on a plastic grid "
+                          "fine enough not to limit (docs/bases.md)", basis_design)}
 
     def benchmark(self, duration, repeat):
         from . import modal_bench
@@ -163,6 +166,43 @@ def modes_design(scene) -> list[dict]:
     designs += [{"axial": a} for a in ("quasi-static", "rigid")]
     designs += [{"rtol": r} for r in (1e-5, 1e-9)]
     return designs
+
+
+BASIS_MODES = (3, 6, 10)
+BASIS_LOCAL = (0, 4, 8, 16)
+# cell columns and layers of the basis study's grid, at least (docs/bases.md: how far the grid still moves
+# the plastic strain there); the columns are rounded up to a multiple of twice the largest local count
+BASIS_GRID = (96, 20)
+
+
+def basis_design(scene) -> list[dict]:
+    """The ``basis`` preset: every combination of ``BASIS_MODES`` transverse modes, static correction
+    off and on, and ``BASIS_LOCAL`` local functions.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene; where a beam is elastic-plastic, every point runs on a grid of at least
+        ``BASIS_GRID`` cells (the scene's own where finer), its columns a multiple of 32 so that every
+        local function's knots are cell boundaries (``modal_model.model.columns_off_the_knots``).
+
+    Returns
+    -------
+    list of dict
+        The modal options of each point, the paper's basis (both options off) among them.
+    """
+    plastic = any(b.material == "elastic-plastic" for b in scene.beams)
+    own = scene.options_of("modal").get("grid", list(_default_grid()))
+    # the columns a multiple of twice every local function count, so that their knots are cell boundaries
+    step = 2 * max(BASIS_LOCAL)
+    grid = {"grid": [step * -(-max(BASIS_GRID[0], own[0]) // step), max(BASIS_GRID[1], own[1])]} if plastic else {}
+    return [{"transverse_modes": n, "static_correction": s, "local_functions": k, **grid}
+            for n in BASIS_MODES for s in (False, True) for k in BASIS_LOCAL]
+
+
+def _default_grid():
+    from modal_model.options import SPECS
+    return SPECS["grid"].default
 
 
 MODEL = ModalModel()
