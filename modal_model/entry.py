@@ -35,5 +35,17 @@ def sample(t, y, ctx, row):
 
 
 def contiguous_rhs(t, y, ctx, out):
-    """``rhs`` of any array (scipy's Jacobian passes strided columns), through one C-contiguous layout."""
+    """``rhs`` of any array (scipy's Jacobian passes strided columns), through one C-contiguous layout.
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    y : numpy.ndarray
+        The state [dynamic coordinates, their rates], shape (2 n_dyn,); any strides.
+    ctx : tuple
+        The kernels' context (``records.kernel_records``): model data, history and the two work records.
+    out : numpy.ndarray
+        Shape (2 n_dyn,), C-contiguous: receives y' = [rates, accelerations].
+    """
     rhs(t, np.ascontiguousarray(y), ctx, out)

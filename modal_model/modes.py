@@ -12,25 +12,69 @@ AXIAL_FAMILIES = ("fixed-free",)
 
 
 def simply_supported(x, length, n):
-    """sin(k pi x / l): the paper's transverse modes; the tip stays on the frame axis."""
+    """The simply supported beam's modes sin(k pi x / l), k = 1 .. n: the paper's transverse ones.
+
+    Each vanishes at both ends, so the tip stays on the frame's x-axis.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Reference coordinates along the beam, shape (n_points,) (m), in [0, l].
+    length : float
+        The beam's length l (m).
+    n : int
+        The number of modes.
+
+    Returns
+    -------
+    value, first, second : numpy.ndarray
+        The modes, their first and their second x-derivatives at x, each of shape (n_points, n)
+        (dimensionless, 1/m and 1/m^2).
+    """
     k = np.arange(1, n + 1) * np.pi / length
     kx = np.outer(x, k)
     return np.sin(kx), np.cos(kx) * k, -np.sin(kx) * k**2
 
 
 def fixed_free_rod(x, length, n):
-    """sin((2k - 1) pi x / (2 l)): the fixed-free rod's axial modes."""
+    """The fixed-free rod's axial modes sin((2k - 1) pi x / (2 l)), k = 1 .. n.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Reference coordinates along the beam, shape (n_points,) (m), in [0, l].
+    length : float
+        The beam's length l (m).
+    n : int
+        The number of modes.
+
+    Returns
+    -------
+    value, first, second : numpy.ndarray
+        The modes, their first and their second x-derivatives at x, each of shape (n_points, n)
+        (dimensionless, 1/m and 1/m^2).
+    """
     k = (2 * np.arange(1, n + 1) - 1) * np.pi / (2 * length)
     kx = np.outer(x, k)
     return np.sin(kx), np.cos(kx) * k, -np.sin(kx) * k**2
 
 
 def cantilever_roots(n):
-    """beta_k l of the clamped-free beam, k = 1 .. n: the roots of 1 + cos(z) cosh(z) = 0, to round-off.
+    """The clamped-free beam's beta_k l, k = 1 .. n: the roots of 1 + cos(z) cosh(z) = 0.
 
-    With z = (2k - 1) pi / 2 + d the equation reads sin d = (-1)^(k+1) / cosh z, a contraction in d
+    They are found to round-off. With z = (2k - 1) pi / 2 + d the equation reads sin d = (-1)^(k+1) / cosh z, a contraction in d
     (its derivative is about -1 / cosh z, at most 0.3 in size): iterated from d = 0 until it stops
     changing, with 1 / cosh z written as 2 e^-z / (1 + e^-2z) so that nothing overflows or cancels.
+
+    Parameters
+    ----------
+    n : int
+        The number of roots.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n,): the roots in increasing order (1.8751, 4.6941, 7.8548, ...), dimensionless.
     """
     k = np.arange(1, n + 1)
     centre = (2 * k - 1) * (np.pi / 2)
@@ -54,6 +98,21 @@ def cantilever(x, length, n):
     g = (1 - sigma) e^bl = 2 (e^-bl + cos bl + sin bl) / (1 + e^-2bl + 2 e^-bl cos bl),
     an O(1) number without cancellation (|sin bl| is close to 1 at every root), as
     cosh bx - sigma sinh bx = (g e^-b(l - x) + (1 + sigma) e^-bx) / 2: every exponential decays.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Reference coordinates along the beam, shape (n_points,) (m), in [0, l].
+    length : float
+        The beam's length l (m).
+    n : int
+        The number of modes.
+
+    Returns
+    -------
+    value, first, second : numpy.ndarray
+        The modes, their first and their second x-derivatives at x, each of shape (n_points, n)
+        (dimensionless, 1/m and 1/m^2).
     """
     bl = cantilever_roots(n)
     beta = bl / length
@@ -78,8 +137,56 @@ _AXIAL = {"fixed-free": fixed_free_rod}
 
 
 def transverse(family, x, length, n):
+    """The transverse modes of a family, by name.
+
+    Parameters
+    ----------
+    family : {"simply-supported", "cantilever"}
+        The family (``TRANSVERSE_FAMILIES``).
+    x : array_like
+        Reference coordinates along the beam, shape (n_points,) (m), in [0, l].
+    length : float
+        The beam's length l (m).
+    n : int
+        The number of modes.
+
+    Returns
+    -------
+    value, first, second : numpy.ndarray
+        The modes, their first and their second x-derivatives at x, each of shape (n_points, n)
+        (dimensionless, 1/m and 1/m^2).
+
+    Raises
+    ------
+    KeyError
+        When ``family`` is not one of ``TRANSVERSE_FAMILIES``.
+    """
     return _TRANSVERSE[family](np.asarray(x, float), length, n)
 
 
 def axial(family, x, length, n):
+    """The axial modes of a family, by name.
+
+    Parameters
+    ----------
+    family : {"fixed-free"}
+        The family (``AXIAL_FAMILIES``).
+    x : array_like
+        Reference coordinates along the beam, shape (n_points,) (m), in [0, l].
+    length : float
+        The beam's length l (m).
+    n : int
+        The number of modes.
+
+    Returns
+    -------
+    value, first, second : numpy.ndarray
+        The modes, their first and their second x-derivatives at x, each of shape (n_points, n)
+        (dimensionless, 1/m and 1/m^2).
+
+    Raises
+    ------
+    KeyError
+        When ``family`` is not one of ``AXIAL_FAMILIES``.
+    """
     return _AXIAL[family](np.asarray(x, float), length, n)

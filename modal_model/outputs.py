@@ -19,11 +19,37 @@ CHECK_COLUMNS = ("largest transverse deformation", "largest deformation rotation
 
 
 def beam_columns(n_probes: int) -> int:
+    """How many result columns a sample's row holds per beam.
+
+    Parameters
+    ----------
+    n_probes : int
+        The number of probed sections per beam.
+
+    Returns
+    -------
+    int
+        4 + 4 n_probes: theta and omega, w, M, eps_p_bot and eps_p_top per probe, the tip's x and y.
+    """
     return 4 + 4 * n_probes
 
 
 def row_width(n_beams: int, n_probes: int) -> int:
-    """A sample's row: the results' columns, then the validity monitor's."""
+    """A sample's row: the results' columns, then the validity monitor's.
+
+    Parameters
+    ----------
+    n_beams : int
+        The number of beams.
+    n_probes : int
+        The number of probed sections per beam.
+
+    Returns
+    -------
+    int
+        The row's length: every beam's result columns, the five energies, and every beam's
+        ``CHECK_COLUMNS``.
+    """
     return (beam_columns(n_probes) + len(CHECK_COLUMNS)) * n_beams + len(ENERGY_COLUMNS)
 
 
