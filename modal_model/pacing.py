@@ -48,11 +48,32 @@ class Pacer:
         self.size = 1
 
     def steps(self, left: int) -> int:
-        """The steps of the next call, when ``left`` steps remain before the driver stops anyway."""
+        """The steps of the next call, when ``left`` steps remain before the driver stops anyway.
+
+        Parameters
+        ----------
+        left : int
+            The steps the driver may still take before it stops anyway.
+
+        Returns
+        -------
+        int
+            The paced size, at most ``left`` and never negative.
+        """
         return max(0, min(self.size, left))
 
     def took(self, steps: int, seconds: float) -> None:
-        """Note that the last call took ``steps`` steps in ``seconds`` of wall time."""
+        """Note that the last call took ``steps`` steps in ``seconds`` of wall time.
+
+        A call of no step changes nothing.
+
+        Parameters
+        ----------
+        steps : int
+            The steps the call took.
+        seconds : float
+            Its wall time (s).
+        """
         if steps <= 0:
             return
         per_step = seconds / steps
@@ -61,7 +82,22 @@ class Pacer:
 
 
 def timed(call, *args):
-    """``call(*args)`` and the wall time it took, in seconds."""
+    """``call(*args)`` and the wall time it took, in seconds.
+
+    Parameters
+    ----------
+    call : callable
+        The function to call.
+    *args
+        Its arguments.
+
+    Returns
+    -------
+    out : object
+        What ``call`` returned.
+    seconds : float
+        The call's wall time (s), by ``time.perf_counter``.
+    """
     start = time.perf_counter()
     out = call(*args)
     return out, time.perf_counter() - start
@@ -74,6 +110,12 @@ class Reports:
     ``interval`` or more after the last report: after every call of about ``TARGET`` s, and every
     ``interval`` s where calls are shorter. A stop asked for in a report is then honoured within
     about ``TARGET`` seconds, at the cost of a few reports a second.
+
+    Parameters
+    ----------
+    interval : float, optional
+        The wall time between reports (s); ``REPORT_INTERVAL`` if not given. The clock starts
+        when the object is made.
     """
 
     def __init__(self, interval: float | None = None):
@@ -81,6 +123,13 @@ class Reports:
         self.last = time.perf_counter()
 
     def due(self) -> bool:
+        """Whether ``interval`` seconds or more have passed since the last report.
+
+        Returns
+        -------
+        bool
+            True when a report is due.
+        """
         return time.perf_counter() - self.last >= self.interval
 
     def made(self) -> None:

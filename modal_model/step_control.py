@@ -11,14 +11,64 @@ PIController = namedtuple("PIController", ["beta", "exponent", "safety", "max_sh
 # error_ratio: the last accepted step's error (Hairer's facold); rejected: the last attempt was rejected
 ControllerState = namedtuple("ControllerState", ["error_ratio", "rejected"])
 
+PIController.__doc__ = """The PI controller's parameters (Hairer's DOPRI5 step-size control).
+
+After an accepted step of error ratio err the next step is h / fac, with
+fac = err^exponent / err_last^beta / safety held within [max_growth, max_shrink]; after a
+rejected one, h / min(max_shrink, err^exponent / safety).
+
+Parameters
+----------
+beta : float
+    The exponent of the last accepted step's error ratio (Hairer's beta; 0 is the plain I controller).
+exponent : float
+    The exponent of the current error ratio, 1 / (order + 1) - 0.75 beta.
+safety : float
+    The safety factor (0.9).
+max_shrink : float
+    The largest divisor of h: a step shrinks at most this many times (5).
+max_growth : float
+    The smallest divisor of h: a step grows at most 1 / max_growth times (0.1, tenfold).
+"""
+
+ControllerState.__doc__ = """The controller's state between steps, arrays of one entry that the kernels update in place.
+
+Parameters
+----------
+error_ratio : numpy.ndarray
+    Shape (1,): the last accepted step's error ratio (Hairer's facold), at least 1e-4.
+rejected : numpy.ndarray
+    Shape (1,), bool: whether the last attempt was rejected (the next accepted step may not grow).
+"""
+
 
 def pi_controller(error_order: int, beta: float) -> PIController:
-    """For an error estimate of order error_order (local error O(h^(error_order + 1)))."""
+    """The PI controller for an error estimate of a given order.
+
+    Parameters
+    ----------
+    error_order : int
+        The order of the error estimate: its local error is O(h^(error_order + 1)).
+    beta : float
+        The weight of the last accepted step's error ratio (0.04 for DOPRI5, as in Hairer's code; 0.08 for RK4).
+
+    Returns
+    -------
+    PIController
+        Hairer's constants: safety 0.9, a step shrinking at most 5 times and growing at most 10 times.
+    """
     # facc1 = 5 bounds the shrink, facc2 = 0.1 the growth (h_new = h / fac, fac in [0.1, 5])
     return PIController(beta, 1.0 / (error_order + 1) - 0.75 * beta, 0.9, 5.0, 0.1)
 
 
 def controller_state() -> ControllerState:
+    """A fresh controller state: a last error ratio of 1e-4 and no rejection.
+
+    Returns
+    -------
+    ControllerState
+        New arrays, for one run.
+    """
     return ControllerState(np.array([1e-4]), np.zeros(1, np.bool_))
 
 

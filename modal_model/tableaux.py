@@ -32,6 +32,33 @@ RungeKutta = namedtuple("RungeKutta", [
     "error_divisor",  # (1,)
     "dense",          # (stages, degree)
 ])
+RungeKutta.__doc__ = """An explicit Runge-Kutta method with its error estimate and dense output, as arrays.
+
+Each row gives y + (h * factor) * (sum of weight_j k_j, in the listed order) / divisor.
+
+Parameters
+----------
+c : numpy.ndarray
+    Shape (stages,): the stage times as fractions of h.
+row_stages : numpy.ndarray
+    Shape (stages, terms), int: which slopes each stage's row sums, in order; -1 pads.
+row_weights : numpy.ndarray
+    Shape (stages, terms): the weights of those slopes.
+row_factor : numpy.ndarray
+    Shape (stages,): each row's factor of h.
+row_divisor : numpy.ndarray
+    Shape (stages,): each row's divisor.
+error_stages : numpy.ndarray
+    Shape (terms,), int: the slopes of the error estimate's row; -1 pads.
+error_weights : numpy.ndarray
+    Shape (terms,): their weights.
+error_factor : numpy.ndarray
+    Shape (1,): the error row's factor of h.
+error_divisor : numpy.ndarray
+    Shape (1,): the error row's divisor.
+dense : numpy.ndarray
+    Shape (stages, degree): y(t + s h) = y + h sum_j k_j sum_p dense[j, p] s^(p + 1).
+"""
 
 
 def _row(terms, i, width):
