@@ -57,16 +57,87 @@ CONTROLLERS = {"dopri5": pi_controller(error_order=4, beta=0.04), "rk4": pi_cont
 # t, h: the time reached and the next step to try; k[0] = f(t, y) (first-same-as-last)
 SolverState = namedtuple("SolverState", ["t", "h", "y", "k", "y_stage", "y_new", "y_dense", "dense_weights", "error",
                                          "zeros"])
+SolverState.__doc__ = """The explicit driver's state between calls, arrays that ``advance`` updates in place.
+
+Parameters
+----------
+t : numpy.ndarray
+    Shape (1,): the time reached (s).
+h : numpy.ndarray
+    Shape (1,): the next step to try (s).
+y : numpy.ndarray
+    Shape (n,): the state at ``t``, [dynamic coordinates, their rates].
+k : numpy.ndarray
+    Shape (stages, n): the stages' slopes; k[0] = f(t, y) (first-same-as-last).
+y_stage : numpy.ndarray
+    Shape (n,): a stage's state, scratch.
+y_new : numpy.ndarray
+    Shape (n,): the step's new state, scratch.
+y_dense : numpy.ndarray
+    Shape (n,): a dense-output state at an output time, scratch.
+dense_weights : numpy.ndarray
+    Shape (stages,): the dense-output weights of the slopes at one output time, scratch.
+error : numpy.ndarray
+    Shape (n,): the step's error estimate, scratch.
+zeros : numpy.ndarray
+    Shape (n,): zeros, the base the error row is combined on.
+"""
 
 
 def solver_state(method, t0: float, y0: np.ndarray, h0: float) -> SolverState:
+    """A fresh solver state for a method, at the start of a run.
+
+    Parameters
+    ----------
+    method : tableaux.RungeKutta
+        The method, whose stage count sizes ``k``.
+    t0 : float
+        The start time (s).
+    y0 : numpy.ndarray
+        The initial state, shape (n,); copied.
+    h0 : float
+        The first step to try (s).
+
+    Returns
+    -------
+    SolverState
+        New arrays; the first slope k[0] is zero until ``begin`` evaluates it.
+    """
     n, s = y0.shape[0], method.c.shape[0]
     return SolverState(np.array([t0]), np.array([h0]), y0.copy(), np.zeros((s, n)), np.zeros(n), np.zeros(n),
                        np.zeros(n), np.zeros(s), np.zeros(n), np.zeros(n))
 
 
 def explicit_integrator(name: str, t0: float, y0: np.ndarray, h0: float):
-    """(method, controller, its state, solver state) of an explicit method by its option name."""
+    """Everything the explicit driver needs for a method, by its option name.
+
+    Parameters
+    ----------
+    name : {"dopri5", "rk4"}
+        The method's name (the ``integrator`` option).
+    t0 : float
+        The start time (s).
+    y0 : numpy.ndarray
+        The initial state, shape (n,).
+    h0 : float
+        The first step to try (s).
+
+    Returns
+    -------
+    method : tableaux.RungeKutta
+        The method's tableau.
+    controller : step_control.PIController
+        Its step-size controller (``CONTROLLERS``).
+    controller_state : step_control.ControllerState
+        A fresh state for the controller.
+    state : SolverState
+        A fresh solver state at (t0, y0).
+
+    Raises
+    ------
+    KeyError
+        When ``name`` is not one of ``tableaux.METHODS``.
+    """
     method = METHODS[name]
     return method, CONTROLLERS[name], controller_state(), solver_state(method, t0, y0, h0)
 
@@ -206,7 +277,31 @@ def advance(ctx, method, ctl, ctl_state, state, t_pause, t_end, t_samples, i_sam
 
 
 class RadauStepper:
-    """scipy's Radau IIA stepped one accepted step at a time, with the same callbacks."""
+    """Scipy's Radau IIA stepped one accepted step at a time, with the same callbacks.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, y, ctx, out)``: writes y' into ``out``.
+    on_accept : callable
+        ``on_accept(t, y, ctx)``: called once per accepted step (commits plastic history).
+    on_sample : callable
+        ``on_sample(t, y, ctx, row)``: writes the output row of the state y at time t.
+    ctx : tuple
+        The kernels' context, passed to all three.
+    t : float
+        The start time (s).
+    y : numpy.ndarray
+        The initial state, shape (n,); copied.
+    t_end : float
+        The end of the run (s), which scipy's solver does not step past.
+    rtol : float
+        The relative tolerance.
+    atol : float or numpy.ndarray
+        The absolute tolerance, one or one per component of y.
+    h_max : float
+        The largest step (s); infinite for none.
+    """
 
     def __init__(self, rhs, on_accept, on_sample, ctx, t, y, t_end, rtol, atol, h_max):
         from scipy.integrate import Radau
@@ -225,6 +320,43 @@ class RadauStepper:
                             max_step=h_max if np.isfinite(h_max) else np.inf)
 
     def advance(self, t_stop, y, t_samples, i_sample, rows, stats, max_steps):
+        """Step until the first accepted step that reaches ``t_stop``, sampling and committing on the way.
+
+        Parameters
+        ----------
+        t_stop : float
+            The time to reach (s); the step that passes it is taken whole.
+        y : numpy.ndarray
+            Shape (n,): receives the state reached.
+        t_samples : numpy.ndarray
+            The output times (s), increasing.
+        i_sample : int
+            The first output time not sampled yet.
+        rows : numpy.ndarray
+            Shape (len(t_samples), row width): the output rows, filled by ``on_sample`` from the
+            solver's dense output.
+        stats : numpy.ndarray
+            [accepted, rejected, rhs evaluations], updated in place (scipy does not report its
+            rejected steps: that entry is left alone).
+        max_steps : int
+            The most steps this call may take.
+
+        Returns
+        -------
+        status : int
+            ``OK``, ``TOO_MANY_STEPS``, ``STEP_TOO_SMALL`` or ``NOT_FINITE`` (``STATUS_TEXT``).
+        t : float
+            The time reached (s); for a right-hand side that is not finite, the last good one.
+        h : float
+            The next step scipy would try (s); 0 after a failure.
+        i_sample : int
+            The first output time not sampled yet.
+
+        Raises
+        ------
+        ValueError
+            A ValueError of scipy's other than a Jacobian that is not finite.
+        """
         s = self.solver
         while i_sample < len(t_samples) and t_samples[i_sample] <= s.t:
             self._sample(t_samples[i_sample], s.y.copy(), self._ctx, rows[i_sample])
