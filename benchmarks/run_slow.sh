@@ -10,10 +10,13 @@ py=${PYTHON:-.venv/bin/python}
 "$py" benchmarks/bench_startup.py
 "$py" benchmarks/study_figures.py
 "$py" benchmarks/regress_margins.py
-# the documentation site, its gallery executed (docs/_build/html): prints the build's wall time
+# the documentation site, its gallery executed (docs/_build/html): prints the build's wall time. The
+# gallery's generated pages go first, since sphinx-gallery skips a script whose pages an earlier build
+# left (by the script's MD5), and the build then reuses nothing (-E)
+rm -rf docs/gallery docs/gen_modules docs/api/generated
 "$py" - <<'PY'
 import subprocess, sys, time
 started = time.perf_counter()
-subprocess.run([sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", "docs", "docs/_build/html"], check=True)
+subprocess.run([sys.executable, "-m", "sphinx", "-W", "-E", "-q", "-b", "html", "docs", "docs/_build/html"], check=True)
 print(f"documentation site, gallery executed: built in {time.perf_counter() - started:.1f} s (docs/_build/html)")
 PY

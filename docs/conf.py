@@ -70,6 +70,9 @@ sphinx_gallery_conf = {
     "reset_modules": ("matplotlib",),
     "abort_on_example_error": True,
     "min_reported_time": 0,
+    # the verification page shows the figures' thumbnails through a minigallery of file globs
+    "backreferences_dir": "gen_modules/backreferences",
+    "doc_module": (),
     "show_signature": False,
     # its timing pages load a table script from a CDN: the site must open offline
     "write_computation_times": False,

@@ -23,7 +23,7 @@ from browser import check_pages, chromium_path
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 # what a build writes into the source folder; a copy leaves them out so that it builds afresh
-GENERATED = ("_build", "gallery", "api/generated", "sg_execution_times.rst")
+GENERATED = ("_build", "gallery", "api/generated", "gen_modules", "sg_execution_times.rst")
 
 needs_chromium = pytest.mark.skipif(chromium_path() is None, reason="no Chromium installed")
 
