@@ -36,7 +36,18 @@ STATIONS = np.linspace(0.0, 1.0, 21)[1:]      # fractions of l where the deforma
 
 
 def conserves_energy(system) -> bool:
-    """No clamp turned by a prescribed motion and no end load ramping."""
+    """Whether a system's energy is conserved: no clamp turned by a prescribed motion, no end load ramping.
+
+    Parameters
+    ----------
+    system : System
+        The system described.
+
+    Returns
+    -------
+    bool
+        True when the energy balance is to be judged (``ENERGY``).
+    """
     from .system import Clamp
     turned = any(isinstance(j, Clamp) and j.rotation.code() != 0 for j in system.joints)
     return not turned and all(ld.ramp_time == 0.0 for ld in system.loads)
@@ -44,24 +55,61 @@ def conserves_energy(system) -> bool:
 
 @dataclass
 class Violation:
+    """The first stated limit a run exceeded.
+
+    Parameters
+    ----------
+    t : float
+        The time of the first sample that exceeded it (s).
+    quantity : str
+        What exceeded it ("|w_mid_1| / l", "largest axial strain", ...).
+    value : float
+        Its value then (NaN when the quantity stopped being finite).
+    limit : float
+        The stated limit.
+    """
     t: float
     quantity: str
     value: float
     limit: float
 
     def as_dict(self) -> dict:
+        """The violation as plain data, for the result's metadata.
+
+        Returns
+        -------
+        dict
+            The keys t, quantity, value and limit.
+        """
         return {"t": self.t, "quantity": self.quantity, "value": self.value, "limit": float(self.limit)}
 
     def text(self) -> str:
+        """The violation in words, for the result's validity.
+
+        Returns
+        -------
+        str
+            "invalid from t = ... s: <quantity> = <value> exceeds its limit <limit>".
+        """
         return (f"invalid from t = {self.t:.6g} s: {self.quantity} = {self.value:.4g} exceeds its limit "
                 f"{self.limit:.3g}")
 
 
 class Monitor:
-    """The first violation of a run, from its sampled rows."""
+    """The first violation of a run, from its sampled rows.
+
+    Parameters
+    ----------
+    names : list of str
+        The results' columns of a row (``model.column_names``); each beam's three deformation
+        checks (``outputs.CHECK_COLUMNS``) follow them in the row.
+    lengths : array_like
+        The beams' lengths (m), shape (n_beams,): the divisors of their deflections.
+    energy_conserved : bool
+        Whether the energy balance is judged (``conserves_energy``).
+    """
 
     def __init__(self, names: list[str], lengths, energy_conserved: bool):
-        """names: the results' columns of a row; each beam's three deformation checks follow them."""
         self.lengths = np.asarray(lengths, float)
         self.energy_conserved = energy_conserved
         self.first: Violation | None = None
@@ -94,7 +142,15 @@ class Monitor:
             self.first = Violation(float(t), quantity, float(value), limit)
 
     def rows(self, t, rows):
-        """Check the samples not yet checked (rows[:len(t)] are filled)."""
+        """Check the samples not yet checked against every stated limit, noting the first violation.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            The times sampled so far (s), shape (n_sampled,).
+        rows : numpy.ndarray
+            The run's output rows; rows[:len(t)] are filled, and those from the last call on are checked.
+        """
         new = slice(self.checked, len(t))
         if new.start >= new.stop:
             return
@@ -124,4 +180,5 @@ class Monitor:
 
     @property
     def text(self) -> str:
+        """The run's validity so far: "valid", or the first violation in words (``Violation.text``)."""
         return "valid" if self.first is None else self.first.text()
