@@ -208,3 +208,17 @@ def test_compare_says_over_which_span_it_judged_and_what_lies_beyond(tmp_path, c
     assert "metrics taken over t from 0 to 0.5 s only, where the modal model left its validity" in out
     assert "Beyond validity (t > 0.5 s to 1 s), not judged: the modal model's" in out
     assert "e+20" not in out.split("Beyond validity")[0].split("metrics taken")[1]     # the table is the valid part's
+
+
+def test_a_static_path_is_drawn_faint_beyond_its_flag_and_its_axes_fit_the_steps_before(monkeypatch):
+    """A load path flagged at step fraction 0.5 whose tip runs off by 1e6 m after: the axes span the
+    valid steps (tip within 0.1 m, load factor within 0.5) and the steps beyond are drawn faint."""
+    from comparisons.report import figures
+    monkeypatch.setattr(figures, "_png", lambda fig: fig)
+    s = np.linspace(0.0, 1.0, 21)
+    dx = np.where(s <= 0.5, 0.1 * s, 1e6 * s)
+    fig = figures.load_deflection({"modal model": (dx, 0.2 * dx, s, s), "FE reference": (0.1 * s, 0.02 * s, s, s)},
+                                  "tip", invalid_from=0.5)
+    x_axis, y_axis = fig.axes
+    assert x_axis.get_xlim()[1] < 0.1 and x_axis.get_ylim()[1] < 0.55
+    assert any(line.get_alpha() == 0.25 for line in x_axis.lines)

@@ -112,15 +112,31 @@ def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str =
     return _png(fig)
 
 
-def load_deflection(curves: dict, title: str) -> bytes:
+def load_deflection(curves: dict, title: str, invalid_from: float | None = None) -> bytes:
     """Load factor against a tip's displacement (x and y from the unloaded state), both models:
-    curves maps a model's name to (dx, dy, load factor)."""
+    curves maps a model's name to (dx, dy, load factor, step fraction). The steps after
+    ``invalid_from`` (a step fraction where a model left its validity) are drawn faint, and the
+    axes fitted to the steps before."""
     fig, axes = _axes(2.8, ncols=2, sharey=True)
     styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
-    for name, (dx, dy, lam) in curves.items():
+    kept = {0: [], 1: [], "lam": []}
+    for name, (dx, dy, lam, s) in curves.items():
         st = {**styles.get(name, {}), "label": name}
-        axes[0].plot(dx, lam, marker=".", ms=3, **st)
-        axes[1].plot(dy, lam, marker=".", ms=3, **st)
+        valid = np.ones(len(s), bool) if invalid_from is None else np.asarray(s) <= invalid_from
+        for k, d in enumerate((dx, dy)):
+            axes[k].plot(np.asarray(d)[valid], np.asarray(lam)[valid], marker=".", ms=3, **st)
+            if not valid.all():
+                axes[k].plot(np.asarray(d)[~valid], np.asarray(lam)[~valid], marker=".", ms=3,
+                             **{**st, "alpha": 0.25, "label": f"{name}, beyond validity"})
+            kept[k].append(np.asarray(d)[valid])
+        kept["lam"].append(np.asarray(lam)[valid])
+    if invalid_from is not None:
+        for key, setter in ((0, axes[0].set_xlim), (1, axes[1].set_xlim), ("lam", axes[0].set_ylim)):
+            v = np.concatenate(kept[key]) if kept[key] else np.array([])
+            v = v[np.isfinite(v)]
+            if v.size:
+                pad = 0.05 * (v.max() - v.min()) or 0.05 * max(abs(v.max()), 1e-300)
+                setter(v.min() - pad, v.max() + pad)
     axes[0].set(xlabel="tip displacement x (m)", ylabel="load factor", title=f"{title}: x")
     axes[1].set(xlabel="tip displacement y (m)", title=f"{title}: y")
     for ax in axes:

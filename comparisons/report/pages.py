@@ -204,9 +204,10 @@ def _load_paths(c: ComparedResults) -> str:
         curves = {}
         for m, r in ((REFERENCE, c.reference), (JUDGED, c.judged)):
             dx, dy = (r.series[f"{q}_tip_{i}"] - r.series[f"{q}_tip_{i}"][0] for q in ("x", "y"))
-            curves[model_title(m)] = (dx, dy, r.series["load_factor"])
+            curves[model_title(m)] = (dx, dy, r.series["load_factor"], r.t)
         name = c.scene.beams[i - 1].name
-        out.append(html.image(figures.load_deflection(curves, f"tip of {name}"), f"load-deflection, {name}"))
+        out.append(html.image(figures.load_deflection(curves, f"tip of {name}", invalid_from=c.valid_until),
+                              f"load-deflection, {name}"))
     return "".join(out)
 
 
