@@ -15,7 +15,23 @@ from ..runs.results import write_whole
 
 
 def run_to_bytes(task: Task) -> tuple[Outcome, bytes]:
-    """On a worker: the run of ``task`` and its result file's bytes."""
+    """On a worker: the run of ``task`` and its result file's bytes.
+
+    The run writes into a temporary folder of the worker's, removed before this returns.
+
+    Parameters
+    ----------
+    task : Task
+        The run; its ``out`` names the file only (the worker writes under the same name in its
+        own temporary folder).
+
+    Returns
+    -------
+    outcome : Outcome
+        How the run went, with ``task`` as given.
+    data : bytes
+        The result file's bytes; empty when the run wrote none.
+    """
     from ..runs.parallel import _run
     folder = tempfile.mkdtemp(prefix="beamval-point-")
     local = replace(task, out=os.path.join(folder, Path(task.out).name))
@@ -34,7 +50,28 @@ def _write(path: Path, data: bytes):
 
 
 def run_on_dask(tasks: list[Task], address, progress: bool = True) -> list[Outcome]:
-    """Outcomes in the order of ``tasks``; ``address`` a scheduler's address or a distributed.Client."""
+    """Run tasks on a Dask cluster, each result file written where the task names it.
+
+    Parameters
+    ----------
+    tasks : list of Task
+        The runs.
+    address : str or distributed.Client
+        A scheduler's address (a client is made for the call and closed after it), or a client
+        to use as it is (left open).
+    progress : bool, optional
+        Show a progress bar of the runs done.
+
+    Returns
+    -------
+    list of Outcome
+        One per task, in the order of ``tasks``.
+
+    Raises
+    ------
+    ResultWriteError
+        When a result file sent back cannot be written where its task names it.
+    """
     from distributed import Client, as_completed
     client = address if isinstance(address, Client) else Client(address)
     try:

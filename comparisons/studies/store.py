@@ -24,34 +24,139 @@ KIND = folders.Kind("store", "result store", "--store", adopt=ENTRY)
 
 
 def full_options(scene: Scene, model: str, overrides: dict) -> dict:
-    """Every option value the run will use, as JSON-ready data (the store key and the check)."""
+    """Every option value the run will use, as JSON-ready data (the store key and the check).
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    model : str
+        The model's name in the registry.
+    overrides : dict
+        Option values over the scene's own for the model.
+
+    Returns
+    -------
+    dict
+        The options by key, defaults filled in (the model's ``resolved_options``).
+
+    Raises
+    ------
+    UnknownModel
+        When no installed package declares ``model``.
+    """
     return registry.get(model).resolved_options(scene, overrides)
 
 
 def key(scene: Scene, model: str, overrides: dict) -> str:
+    """The store key of a run: the SHA-256 of what it is computed from.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene, keyed by its text's SHA-256.
+    model : str
+        The model's name in the registry.
+    overrides : dict
+        Option values over the scene's own for the model; the key holds the full options.
+
+    Returns
+    -------
+    str
+        64 hex digits, the SHA-256 of the JSON record (keys sorted) of the scene's SHA-256, the
+        model, its full options and the code's SHA-256.
+    """
     record = {"scene_sha256": scene_sha256(scene.text), "model": model,
               "options": full_options(scene, model, overrides), "code_sha256": code_sha256()}
     return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
 
 
 class Store:
+    """A content-addressed store of result files in a folder of beamval's.
+
+    Parameters
+    ----------
+    root : path-like, optional
+        The store's folder; ``DEFAULT`` (results/store) if not given.
+    """
+
     def __init__(self, root=DEFAULT):
         self.root = Path(root)
 
     def check(self) -> Path:
-        """Refuse (folders.FolderError) a folder that holds files the store did not make."""
+        """Refuse a folder that holds files the store did not make.
+
+        Returns
+        -------
+        Path
+            The store's folder, unchanged on disk.
+
+        Raises
+        ------
+        FolderError
+            When the folder is a file, or holds files the store did not make (``folders.check``).
+        """
         return folders.check(self.root, KIND)
 
     def claim(self) -> Path:
-        """`check`, and mark the folder as the store's before the first entry goes in."""
+        """`check`, and mark the folder as the store's before the first entry goes in.
+
+        Returns
+        -------
+        Path
+            The store's folder, now holding its marker.
+
+        Raises
+        ------
+        FolderError
+            When the store may not write there (`check`), or cannot.
+        """
         return folders.claim(self.root, KIND)
 
     def path(self, scene: Scene, model: str, overrides: dict) -> Path:
+        """Where a run's entry is kept: <root>/<first two hex digits of its key>/<key>.h5.
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene.
+        model : str
+            The model's name in the registry.
+        overrides : dict
+            Option values over the scene's own for the model.
+
+        Returns
+        -------
+        Path
+            The entry's path, whether or not it exists.
+        """
         k = key(scene, model, overrides)
         return self.root / k[:2] / f"{k}.h5"
 
     def usable(self, scene: Scene, model: str, overrides: dict) -> tuple[bool, str]:
-        """Whether the entry exists and can be used as is; if not, why (for the study's log)."""
+        """Whether the entry exists and can be used as is; if not, why (for the study's log).
+
+        An entry is usable when it reads back whole, its record of scene, model, code and
+        options matches its key, and its run was not cut short (a run that failed on its own is
+        a deterministic answer, and usable).
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene.
+        model : str
+            The model's name in the registry.
+        overrides : dict
+            Option values over the scene's own for the model.
+
+        Returns
+        -------
+        usable : bool
+            Whether the entry can be used as is.
+        why : str
+            "stored", or why not: "missing", "damaged: ...", "its record does not match its key",
+            "an earlier run was cut short: ...".
+        """
         path = self.path(scene, model, overrides)
         if not path.exists():
             return False, "missing"
