@@ -11,7 +11,18 @@ import numpy as np
 
 
 def invalid_from(run) -> float | None:
-    """Where ``run`` left its model's validity (its violation's t), or None for a valid run."""
+    """Where ``run`` left its model's validity.
+
+    Parameters
+    ----------
+    run
+        A run with a ``violation`` (None, or a dict with its ``t``).
+
+    Returns
+    -------
+    float or None
+        The violation's t (s; a step fraction in a static analysis), None for a valid run.
+    """
     violation = getattr(run, "violation", None)
     return None if violation is None else float(violation["t"])
 
@@ -34,7 +45,22 @@ def valid_until(*runs) -> float | None:
 
 
 def valid_part(run, until: float | None) -> tuple[np.ndarray, dict]:
-    """(t, series) of ``run`` at t <= ``until`` (all of it where ``until`` is None)."""
+    """The part of a run that a comparison judges.
+
+    Parameters
+    ----------
+    run
+        A run with ``t`` and ``series``.
+    until : float or None
+        The end of the judged span (`valid_until`); None for the whole run.
+
+    Returns
+    -------
+    t : numpy.ndarray
+        The times at or before ``until``.
+    series : dict of str to numpy.ndarray
+        Every series at those times.
+    """
     t = np.asarray(run.t)
     if until is None:
         return t, run.series

@@ -55,7 +55,19 @@ def compare_results(scene: Scene, judged: Result, reference: Result) -> Compared
 
 
 def judged_span(c: ComparedResults) -> str:
-    """Over which span the metrics were taken, in words, for a metric table."""
+    """Over which span the metrics were taken, in words, for a metric table.
+
+    Parameters
+    ----------
+    c : ComparedResults
+        The comparison.
+
+    Returns
+    -------
+    str
+        "over t from 0 to T s, the whole common run", or "... only, where the <model> left its
+        validity (of T s run)".
+    """
     static = c.scene.analysis.static
     unit = "" if static else " s"
     var = "step fraction" if static else "t"
@@ -69,8 +81,20 @@ def judged_span(c: ComparedResults) -> str:
 
 
 def beyond_validity(c: ComparedResults) -> list[str]:
-    """What each run does after the judged span, in sentences that say it is not judged: "beyond
-    validity: ..."; empty where both stayed valid."""
+    """What each run does after the judged span, in sentences that say it is not judged.
+
+    Parameters
+    ----------
+    c : ComparedResults
+        The comparison.
+
+    Returns
+    -------
+    list of str
+        One "Beyond validity (t > ...), not judged: ..." sentence per run (`metrics.spans.beyond`:
+        the column that grows most against its valid part, and where the series stop being
+        finite); empty where both stayed valid.
+    """
     if c.valid_until is None:
         return []
     static = c.scene.analysis.static

@@ -41,14 +41,38 @@ class Outcome:
 
 
 def stated_flag(run) -> float | None:
-    """Where ``run`` exceeded one of its model's stated limits, or None: a violation that only
-    records a failure (a "reason", no quantity) is the failure itself, not a flag before it."""
+    """Where ``run`` exceeded one of its model's stated limits.
+
+    Parameters
+    ----------
+    run
+        A run with a ``violation``.
+
+    Returns
+    -------
+    float or None
+        The violation's t; None for a valid run, and for a violation that only records a failure
+        (a "reason", no quantity): that is the failure itself, not a flag before it.
+    """
     v = getattr(run, "violation", None)
     return float(v["t"]) if v is not None and v.get("quantity") else None
 
 
 def observed(judged, reference) -> tuple[str, str]:
-    """("valid" | "flagged" | "stopped unflagged", in words) of two runs of one scene."""
+    """What two runs of one scene did.
+
+    Parameters
+    ----------
+    judged, reference
+        The runs, with ``status``, ``t``, ``violation`` and, where known, ``model``.
+
+    Returns
+    -------
+    observed : str
+        "valid", "flagged" or "stopped unflagged" (`Outcome.observed`).
+    words : str
+        The same for a reader: who was flagged when, or who stopped unflagged.
+    """
     names = [getattr(r, "model", None) or m for r, m in zip((judged, reference), registry.compared_pair())]
     runs = list(zip(names, (judged, reference)))
     for name, r in runs:
@@ -64,7 +88,21 @@ def observed(judged, reference) -> tuple[str, str]:
 
 
 def outcome_of(scene, comparison, problem: str = "") -> Outcome:
-    """The outcome of a scene's comparison (None where there is none, with ``problem`` saying why)."""
+    """A scene's outcome against the one it declares.
+
+    Parameters
+    ----------
+    scene : comparisons.scenes.reader.Scene
+        The scene, with its ``expect``.
+    comparison : ComparedResults or None
+        Its comparison, None where there is none.
+    problem : str, optional
+        Why there is none.
+
+    Returns
+    -------
+    Outcome
+    """
     expected = getattr(scene, "expect", None)
     if comparison is None:
         return Outcome("failed", False, expected, f"no comparison: {problem}")
