@@ -81,6 +81,7 @@ sphinx_gallery_conf = {
 # --- HTML
 html_theme = "pydata_sphinx_theme"
 html_title = "beamval"
+templates_path = ["_templates"]   # autosummary: a class page lists its members once, without __init__
 html_static_path = ["_static"]
 html_css_files = ["beamval.css"]
 html_show_sourcelink = False
