@@ -107,7 +107,8 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     n1, n2 = opts.grid if any(plastic) else (1, 1)
     # one layer sits on the neutral axis and carries no bending plastic strain: nothing to alias
     if any(plastic) and n2 > 1 and n1 <= lay.n_transverse:
-        raise OptionError("grid", too_few_columns(n1, lay.n_transverse))
+        raise OptionError("grid", too_few_columns(n1, lay.n_transverse, "transverse shapes" if lay.n_added else
+                                                  "transverse modes"))
     if any(plastic) and n2 > 1 and opts.local_functions and n1 % (2 * opts.local_functions):
         raise OptionError("grid", columns_off_the_knots(n1, opts.local_functions))
     nq = opts.gauss_points if level == stiffening.FULL else 1
@@ -205,7 +206,7 @@ def build(system: System, opts: ModalOptions, probes=(0.5,)):
     return kernel_records(data, hist, *works), Records(data, hist, *works), lay, shapes_of
 
 
-def too_few_columns(n1: int, modes: int) -> str:
+def too_few_columns(n1: int, modes: int, what: str = "transverse modes") -> str:
     """Why a grid of n1 cell columns cannot carry this many transverse modes, and what to give instead.
 
     The plastic force samples each mode's curvature at the n1 column centres: the midpoint rule of
@@ -214,10 +215,10 @@ def too_few_columns(n1: int, modes: int) -> str:
     the aliased direction and the run diverges (the elasto-plastic pendulum: step collapse within
     ms for n1 = n, a valid run for n1 = n + 1; tests/test_option_corners.py).
     """
-    return (f"[{n1}, n2]: {n1} cell columns cannot carry {modes} transverse modes' plastic curvature (the "
+    return (f"[{n1}, n2]: {n1} cell columns cannot carry {modes} {what}' plastic curvature (the "
             f"column midpoints alias the products of the highest modes and a yielding section turns "
-            f"unstable); give n1 > transverse_modes ({modes + 1} or more; about 8 per mode resolve a "
-            f"plastic zone), or fewer transverse modes")
+            f"unstable); give n1 > {'transverse_modes' if what == 'transverse modes' else 'their number'} ({modes + 1} or more; about 8 per mode resolve a "
+            f"plastic zone), or fewer {what}")
 
 
 def columns_off_the_knots(n1: int, local: int) -> str:

@@ -183,3 +183,25 @@ def test_energy_balance_holds_with_both_options_on(duration):
     assert residual["full", True] < 1e-10 and residual["full", False] < 1e-10
     assert residual["first-order", True] <= 1.1 * residual["first-order", False]
     assert residual["first-order", True] < 1e-5
+
+
+def test_local_functions_at_their_bound_run_valid_and_a_grid_off_their_knots_is_refused():
+    """40 local functions (the table's largest count) beside 10 modes through the yield-hundredth pendulum's
+    first plastic milliseconds: valid, yielding, its energy balance within the model's stated limit. On 20
+    cell columns (fewer than the 50 shapes) the run is refused, and on 60 (not a multiple of 80: the knots
+    fall inside cells), each naming the grid and the columns that would do; 80 columns run."""
+    from comparisons.scenes.reader import SceneError
+    from modal_model.options import MAX_LOCAL
+    from modal_model.validity import ENERGY
+    scene = replace(load_scene("hard/single_epp_yield_hundredth"), duration=0.005, picture_times=())
+    with pytest.raises(SceneError) as refused:
+        run_model(scene, "modal", transverse_modes=10, local_functions=MAX_LOCAL, grid=(20, 10))
+    assert refused.value.key == "modal.grid" and "50 transverse shapes" in refused.value.message
+    with pytest.raises(SceneError) as refused:
+        run_model(scene, "modal", transverse_modes=10, local_functions=MAX_LOCAL, grid=(60, 10))
+    assert refused.value.key == "modal.grid" and "multiple of 2 * local_functions = 80" in refused.value.message
+    result = run_model(scene, "modal", transverse_modes=10, local_functions=MAX_LOCAL, grid=(80, 10))
+    assert result.status == "ok" and result.validity == "valid"
+    assert result.metadata["basis"]["transverse_shapes"] == 10 + MAX_LOCAL
+    assert np.abs(result.series["eps_p_bot_1"]).max() > 0
+    assert energy_balance_residual(result.t, result.series).relative < ENERGY
