@@ -414,7 +414,7 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy
     for p in pages:
         c = p.comparison
         if c is None:
-            rows.append([p.scene.title, "failed", None, None, None, html.link(p.file, p.problem)])
+            rows.append([p.scene.title, "failed", "", None, None, None, html.link(p.file, p.problem)])
             classes.append("fail")
             continue
         worst = max((r for r in c.rows if r.get("max_rel") is not None and np.isfinite(r["max_rel"])),
@@ -422,11 +422,12 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy
         verdict = ("no thresholds" if not p.scene.acceptance
                    else "thresholds met" if c.passed else f"{len(c.failures)} thresholds exceeded")
         energy = c.energy[JUDGED].relative if JUDGED in c.energy else None
-        rows.append([f'{p.scene.title}', verdict, worst["quantity"] if worst else None,
+        span = "the whole run" if c.valid_until is None else f"up to {c.valid_until:.4g} (a validity flag)"
+        rows.append([f'{p.scene.title}', verdict, span, worst["quantity"] if worst else None,
                      worst["max_rel"] if worst else None, energy, html.link(p.file, p.file)])
         classes.append("" if not p.scene.acceptance else "pass" if c.passed else "fail")
-    table = html.table(["scene", "acceptance", "worst quantity", "its max |err| / peak",
-                        "modal energy residual (rel.)", "page"], rows, classes, text_columns=3)
+    table = html.table(["scene", "acceptance", "judged over", "worst quantity", "its max |err| / peak",
+                        f"{model_title(JUDGED)} energy residual (rel.)", "page"], rows, classes, text_columns=4)
     parts.append(table)
     parts.append("<h2>Where the models part</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>'
                                                              for f in index_findings(pages)))
