@@ -6,7 +6,8 @@ loaded in headless Chromium with the network blocked (tests/browser.py), as the 
 are: each page must load without a JavaScript error and fetch nothing from outside the site's
 folder (so the theme's fonts, icons and MathJax must be the site's own files), and every link
 inside the site must lead to a file that exists and, where it names an anchor, to an element of
-that page with that id. Slow: the build alone takes about 40 s on this machine.
+that page with that id. Slow: on this 2-core machine the build takes 25 s and loading its 139
+pages 100 s (127 s for the module, measured with the machine shared).
 """
 from __future__ import annotations
 
@@ -74,7 +75,7 @@ def _pages(site: Path) -> list[Path]:
     return sorted(p for p in site.rglob("*.html") if "_static" not in p.relative_to(site).parts)
 
 
-@pytest.mark.slow          # about 40 s to build and 20 s to load every page: in benchmarks/run_slow.sh
+@pytest.mark.slow          # the build alone takes 25 to 40 s: in benchmarks/run_slow.sh (pytest -m slow)
 def test_the_site_has_every_section_and_the_gallery_and_api_pages(site):
     pages = {p.relative_to(site).as_posix() for p in _pages(site)}
     # the sections of the index, the reference pages kept at their paths, the gallery's seven
@@ -95,7 +96,7 @@ def test_the_site_has_every_section_and_the_gallery_and_api_pages(site):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(chromium_path() is None, reason="no Chromium installed")
+@needs_chromium
 def test_every_page_opens_offline_with_no_broken_link(site):
     pages = _pages(site)
     checks = check_pages(pages, timeout=30, report_root=site)
