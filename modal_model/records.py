@@ -190,8 +190,8 @@ phi1_root, phi2_root, dphi2_root : numpy.ndarray
 W_sum, W_skew : numpy.ndarray
     Shape (nb, n, n): the modal mass W11 + W22 and the Coriolis coupling W12 - W21 (kg).
 C, D : numpy.ndarray
-    Shape (nb, n, n): the geometric-stiffening invariants int mu (l - x) phi2'^T phi2' (kg) and
-    1/2 int mu (l^2 - x^2) phi2'^T phi2' (kg m).
+    Shape (nb, n, n): the geometric-stiffening invariants int mu (l - x) phi2'^T phi2' (kg/m) and
+    1/2 int mu (l^2 - x^2) phi2'^T phi2' (kg).
 K : numpy.ndarray
     Shape (nb, n, n): the modal stiffness K_f (N/m).
 H_tip, H_root : numpy.ndarray
