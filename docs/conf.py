@@ -13,10 +13,11 @@ import re
 import sys
 from pathlib import Path
 
+# the packages of this tree, also where they are not installed (an installed beamval is found anyway)
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-# The gallery's runs compile nothing new at -O1 against the cache the package uses; a build never
-# writes bytecode into the tree.
+# the gallery's runs compile their kernels at LLVM -O1, as the command line does (comparisons/cli.py),
+# so that they load what its runs cached; matplotlib draws without a display
 os.environ.setdefault("NUMBA_OPT", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
