@@ -64,7 +64,8 @@ def cantilever_roots(n):
 
     They are found to round-off. With z = (2k - 1) pi / 2 + d the equation reads
     sin d = (-1)^(k+1) / cosh z, a contraction in d (its derivative is about -1 / cosh z, at most
-    0.3 in size): iterated from d = 0 until it stops changing, with 1 / cosh z written as 2 e^-z / (1 + e^-2z) so that nothing overflows or cancels.
+    0.3 in size): iterated from d = 0 until it stops changing, with 1 / cosh z written as
+    2 e^-z / (1 + e^-2z) so that nothing overflows or cancels.
 
     Parameters
     ----------
