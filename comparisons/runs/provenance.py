@@ -18,7 +18,24 @@ FIX = "Re-run the model on this scene, or pass --force to use the files anyway"
 
 
 def mismatches(result: Result, scene, model: str) -> list[str]:
-    """Why ``result`` is not the ``model`` run of ``scene``: one sentence per reason, naming the file."""
+    """Why ``result`` is not the ``model`` run of ``scene``: one sentence per reason, naming the file.
+
+    Parameters
+    ----------
+    result : Result
+        A result file, read.
+    scene : comparisons.scenes.reader.Scene
+        The scene it must be a run of.
+    model : str
+        The model it must hold.
+
+    Returns
+    -------
+    list of str
+        Empty when it matches. Otherwise: computed from another or an edited scene (its text's
+        sha256 differs), another model, another analysis, or a run that ends before the scene's
+        duration with status ok.
+    """
     reasons = []
     analysis = scene.analysis.type
     expected = scene_sha256(scene.text)
@@ -45,8 +62,29 @@ def _settle(scene, reasons: list[str], force: bool) -> list[str]:
 
 
 def check_against_scene(result: Result, scene, model: str, force: bool = False) -> list[str]:
-    """Refuse (ResultError) a result that is not the ``model`` run of ``scene``; with ``force``,
-    return the reasons as warnings instead."""
+    """Refuse a result that is not the ``model`` run of ``scene``; with ``force``, return the reasons.
+
+    Parameters
+    ----------
+    result : Result
+        A result file, read.
+    scene : comparisons.scenes.reader.Scene
+        The scene it must be a run of.
+    model : str
+        The model it must hold.
+    force : bool, optional
+        Return the reasons (``mismatches``) as warnings instead of refusing.
+
+    Returns
+    -------
+    list of str
+        The reasons it does not match; empty when it does (and always, unless ``force``).
+
+    Raises
+    ------
+    ResultError
+        Without ``force``, when it does not match: naming the scene, the reasons and the fix.
+    """
     return _settle(scene, mismatches(result, scene, model), force)
 
 
@@ -58,8 +96,28 @@ def _same_file(a: str, b: str) -> bool:
 
 
 def check_results(scene, named: dict, force: bool = False) -> list[str]:
-    """check_against_scene for every result given under a name (a model's, or an imported one's),
-    and refuse one file given under two names."""
+    """Check every result given under a name against the scene, and refuse one file given under two names.
+
+    Parameters
+    ----------
+    scene : comparisons.scenes.reader.Scene
+        The scene they must be runs of.
+    named : dict
+        Each result (``Result``) by the model it must hold (a model's name, or an imported one's).
+    force : bool, optional
+        Return the reasons as warnings instead of refusing.
+
+    Returns
+    -------
+    list of str
+        The reasons, each once; empty when all match (and always, unless ``force``).
+
+    Raises
+    ------
+    ResultError
+        Without ``force``, when a result does not match (``mismatches``) or one file is given
+        under two names.
+    """
     reasons = []
     items = list(named.items())
     for i, (name, result) in enumerate(items):
@@ -91,6 +149,11 @@ def read_pair(scene, judged_path, reference_path, force: bool = False, warn: boo
     -------
     (Result, Result)
         The judged result and the reference.
+
+    Raises
+    ------
+    ResultError
+        When a file cannot be read as a result, or, without ``force``, does not match (``check_results``).
     """
     judged_name, reference_name = names or registry.compared_pair()
     judged, reference = read_result(judged_path), read_result(reference_path)
