@@ -24,7 +24,15 @@ from . import modes
 
 
 class OptionError(ValueError):
-    """An option has a value the model does not accept; ``key`` names the option."""
+    """An option has a value the model does not accept; ``key`` names the option.
+
+    Parameters
+    ----------
+    key : str
+        The option's name.
+    message : str
+        What is wrong with the value and what is allowed.
+    """
 
     def __init__(self, key: str, message: str):
         super().__init__(f"{key}: {message}")
@@ -34,6 +42,25 @@ class OptionError(ValueError):
 
 @dataclass(frozen=True)
 class OptionSpec:
+    """One option: its default, its meaning, and what it may be.
+
+    Parameters
+    ----------
+    default : object
+        The value when none is given.
+    doc : str
+        What the option sets, with its unit (the table of ``documentation``).
+    choices : tuple of str, optional
+        The values allowed, for an option that is a choice; empty otherwise.
+    kind : type or tuple, optional
+        ``int``, ``float``, ``bool`` or ``tuple`` (the grid) for an option that is not a choice.
+    minimum : float or None, optional
+        A number's lower bound; None for none.
+    exclusive_minimum : bool, optional
+        The lower bound itself is not allowed.
+    maximum : float or None, optional
+        A number's inclusive upper bound; None for none.
+    """
     default: Any
     doc: str
     choices: tuple = ()
@@ -109,6 +136,62 @@ SPECS: dict[str, OptionSpec] = {
 
 @dataclass(frozen=True)
 class ModalOptions:
+    """Every setting of the modal model, validated when made; ``SPECS`` holds each one's range.
+
+    Parameters
+    ----------
+    plasticity : {"fibre-grid", "none"}, optional
+        ``fibre-grid`` (the default) integrates the plastic force of elastic-plastic beams on a
+        cell grid; ``none`` makes every beam elastic.
+    grid : (int, int), optional
+        Plastic cells [n1 along x, n2 through the height], each 1 to ``MAX_GRID``; (20, 10), the
+        paper's, by default.
+    stiffening : {"first-order", "none", "full"}, optional
+        Geometric stiffening: the paper's first-order model (the default), the zero-order model,
+        or M and Q by quadrature of the complete kinematics.
+    axial : {"dynamic", "quasi-static", "rigid"}, optional
+        The axial modes integrated (the default), solved from the axial equilibrium at every
+        evaluation, or dropped.
+    axial_modes : int, optional
+        Axial modes per beam, 1 to ``MAX_MODES`` (3 by default; not read when ``axial`` is rigid).
+    transverse_modes : int, optional
+        Transverse modes per beam, 1 to ``MAX_MODES`` (3 by default).
+    static_correction : bool, optional
+        Add each beam's static deflection under a unit end load of each kind the scene applies,
+        mass-orthonormalised against the modes (False by default; ``bases.py``).
+    local_functions : int, optional
+        Add this many shape functions of local curvature per beam, 0 to ``MAX_LOCAL`` (0 by default).
+    axial_family : {"fixed-free"}, optional
+        The axial mode family.
+    transverse_family : {"simply-supported", "cantilever"}, optional
+        The transverse mode family; the paper's simply supported modes by default.
+    integrator : {"dopri5", "rk4", "radau"}, optional
+        Adaptive Dormand-Prince 5(4) (the default), adaptive classical Runge-Kutta 4 with an
+        embedded third-order estimate, or scipy's implicit Radau IIA.
+    rtol : float, optional
+        The integrator's relative tolerance, in (0, 1]; 1e-7 by default.
+    atol : float, optional
+        Its absolute tolerance (m, rad, m/s, rad/s), in (0, 1]; 1e-9 by default.
+    velocity_atol : {"uniform", "mode-frequency"}, optional
+        The modal velocities' absolute tolerance: ``atol`` itself (the default), or ``atol``
+        times each mode's natural frequency on a fixed frame.
+    max_step : float, optional
+        The largest step (s), 0 to 1e3; 0 (the default) for no limit.
+    quadrature_points : int, optional
+        Gauss points per beam for the invariants and the full kinematics, 8 to 1000 (48 by
+        default); at least 3 n + 12 are used for n modes (``gauss_points``).
+    quasi_static_iterations : int, optional
+        Fixed-point passes per evaluation of the quasi-static axial equilibrium, 1 to 50 (1 by default).
+    on_invalid : {"flag", "stop"}, optional
+        What a run does when it first leaves the model's validity (``validity.py``): record it
+        and go on (the default), or end there.
+
+    Raises
+    ------
+    OptionError
+        When a value is not allowed (``validate_option``), or when ``velocity_atol`` is
+        "mode-frequency" with DOPRI5 and dynamic axial modes.
+    """
     plasticity: str = SPECS["plasticity"].default
     grid: tuple = SPECS["grid"].default
     stiffening: str = SPECS["stiffening"].default
@@ -141,12 +224,15 @@ class ModalOptions:
 
     @property
     def n_axial(self) -> int:
+        """The axial modes per beam a model uses: ``axial_modes``, or 0 when ``axial`` is rigid."""
         return 0 if self.axial == "rigid" else self.axial_modes
 
     @property
     def gauss_points(self) -> int:
-        """The Gauss points per beam a model uses: ``quadrature_points``, or the fewest that integrate
-        the products of n modes of a family (and the polynomial weights of the invariants) to round-off.
+        """The Gauss points per beam a model uses: ``quadrature_points`` or, if more, 3 n + 12.
+
+        3 n + 12 is about the fewest that integrate the products of n modes of a family (and the
+        polynomial weights of the invariants) to round-off.
 
         That count, measured for both transverse families with as many axial modes, rises from 10 points
         at n = 1 to 116 at n = 40, the foreshortening's share of the mass matrix (N) needing the most
@@ -166,12 +252,38 @@ class ModalOptions:
         return min(self.gauss_points, floor)
 
     def as_dict(self) -> dict:
+        """The options as plain data, for a result's metadata and the store's keys.
+
+        Returns
+        -------
+        dict
+            Every option by name, the grid as a list.
+        """
         return {f.name: (list(v) if isinstance(v := getattr(self, f.name), tuple) else v)
                 for f in fields(self)}
 
 
 def validate_option(key: str, value):
-    """Return the value in canonical form, or raise OptionError naming the key and what is allowed."""
+    """Return the value in canonical form, or raise OptionError naming the key and what is allowed.
+
+    Parameters
+    ----------
+    key : str
+        The option's name.
+    value : object
+        Its value as given (a TOML list for the grid, an int for a float option, ...).
+
+    Returns
+    -------
+    object
+        The value in canonical form: the grid as a tuple, a whole number of a float option as a float.
+
+    Raises
+    ------
+    OptionError
+        When the option is unknown, or the value is not one of its choices, of the wrong type,
+        not finite, or out of its range.
+    """
     if key not in SPECS:
         raise OptionError(key, f"unknown option; known options are {', '.join(sorted(SPECS))}")
     spec = SPECS[key]
@@ -205,7 +317,13 @@ def validate_option(key: str, value):
 
 
 def documentation() -> str:
-    """A Markdown table of every option, for docs/scenes.md."""
+    """A Markdown table of every option, for docs/scenes.md.
+
+    Returns
+    -------
+    str
+        A header and one row per option: its name, default, what is allowed and its meaning.
+    """
     rows = ["| option | default | allowed | meaning |", "|---|---|---|---|"]
     for key, spec in SPECS.items():
         allowed = " / ".join(spec.choices) if spec.choices else (
