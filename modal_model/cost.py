@@ -101,8 +101,24 @@ REBUILD = 0.6
 
 @dataclass(frozen=True)
 class Mode:
-    """One integrated mode: its beam (from 0), family, number within the family (from 1) and
-    frequency sqrt(K_ii / M_ii) on a fixed frame."""
+    """One integrated mode: its beam, family, number within the family and frequency on a fixed frame.
+
+    Parameters
+    ----------
+    beam : int
+        The beam's index, from 0.
+    family : {"axial", "transverse"}
+        The mode's family.
+    number : int
+        Its number within the family, from 1.
+    omega : float
+        Its frequency sqrt(K_ii / M_ii) on a fixed frame (rad/s); for an augmented basis, the
+        coordinate's frequency of the reduced (K, M) problem (``bases.coordinate_frequencies``).
+    index : int
+        Its coordinate in the first half of the integrated state.
+    slot : int
+        Its place in the beam's modal vector p (axial modes first).
+    """
     beam: int
     family: str                # "axial" or "transverse"
     number: int
@@ -111,6 +127,13 @@ class Mode:
     slot: int                  # its place in the beam's modal vector p (axial modes first)
 
     def describe(self) -> str:
+        """The mode in words: "axial mode 3 of beam 1, omega = 4.08e+04 rad/s".
+
+        Returns
+        -------
+        str
+            Its family, number, beam (from 1) and frequency.
+        """
         return f"{self.family} mode {self.number} of beam {self.beam + 1}, omega = {self.omega:.3g} rad/s"
 
     @property
@@ -123,7 +146,7 @@ class Mode:
 class CostEstimate:
     """A modal run's cost, estimated before it runs (``estimate``).
 
-    Attributes
+    Parameters
     ----------
     steps : int
         Accepted steps.
@@ -169,6 +192,10 @@ class CostEstimate:
         Output samples.
     took : float
         Wall time of the estimate itself, in s.
+    details : dict, optional
+        What the figures were made from: the step ``limits`` by name (s), ``omega_max`` and
+        ``omega_stiffest_mode`` (rad/s), ``kernels_loaded`` (s), and the explicit driver's
+        timings (``driver``) or Radau's Jacobian count (``jacobians``).
     """
     steps: int
     rejected_steps: int
@@ -194,7 +221,14 @@ class CostEstimate:
         return self.limiting_mode or self.stiffest_mode
 
     def why(self) -> str:
-        """What limits the step, e.g. "the stability of RK4 at axial mode 40 of beam 1, omega = ..."."""
+        """What limits the step, e.g. "the stability of RK4 at axial mode 40 of beam 1, omega = ...".
+
+        Returns
+        -------
+        str
+            "max_step = ... s", or the limit and integrator with the mode that sets the step and,
+            where the coupled frequency is above that mode's own, the coupled one.
+        """
         name = "Radau" if self.integrator == "radau" else self.integrator.upper()
         if self.limited_by == "max_step":
             return f"max_step = {self.step:g} s"
@@ -208,18 +242,42 @@ class CostEstimate:
         return f"{where} at {self.mode.describe()}{extra}"
 
     def describe(self) -> str:
-        """One line: steps, wall time and what limits them."""
+        """One line: steps, wall time and what limits them.
+
+        Returns
+        -------
+        str
+            "estimated ... steps, about ... (limited by ...)".
+        """
         return f"estimated {self.steps:.2g} steps, about {duration_text(self.seconds)} (limited by {self.why()})"
 
     def as_stats(self) -> dict:
-        """The figures a result file keeps beside its measured ones."""
+        """The figures a result file keeps beside its measured ones.
+
+        Returns
+        -------
+        dict
+            estimated_wall_time (s), estimated_steps, estimated_rhs_evaluations,
+            estimate_limited_by (``why``) and estimate_took (s).
+        """
         return {"estimated_wall_time": float(self.seconds), "estimated_steps": int(self.steps),
                 "estimated_rhs_evaluations": int(self.rhs_evaluations), "estimate_limited_by": self.why(),
                 "estimate_took": float(self.took)}
 
 
 def duration_text(seconds: float) -> str:
-    """A wall time as people say it: 0.4 s, 40 s, 12 min, 3.2 h, 5.1 days."""
+    """A wall time as people say it: 0.4 s, 40 s, 12 min, 3.2 h, 5.1 days.
+
+    Parameters
+    ----------
+    seconds : float
+        The wall time (s).
+
+    Returns
+    -------
+    str
+        Seconds below 2 min, minutes below 2 h, hours below 3 days, days beyond.
+    """
     if seconds < 10:
         return f"{seconds:.2g} s"
     if seconds < 120:
@@ -232,9 +290,24 @@ def duration_text(seconds: float) -> str:
 
 
 def integrated_modes(data, lay) -> list[Mode]:
-    """Every mode the integrator integrates (quasi-static and rigid axial modes are not), with its
-    frequency sqrt(K_ii / M_ii) from the beam's stiffness K and modal mass W11 + W22 (the records
-    ``model.build`` returns)."""
+    """Every mode the integrator integrates, with its frequency on a fixed frame.
+
+    Quasi-static and rigid axial modes are not integrated. The frequency is sqrt(K_ii / M_ii)
+    from the beam's stiffness K and modal mass W11 + W22, or for an augmented basis that of the
+    reduced (K, M) problem (``bases.coordinate_frequencies``).
+
+    Parameters
+    ----------
+    data : records.ModelData
+        The model's records as ``model.build`` returns them (``Records.data``).
+    lay : model.Layout
+        Where each beam's coordinates sit.
+
+    Returns
+    -------
+    list of Mode
+        Beam by beam, each beam's modes in the order of its modal vector.
+    """
     from .bases import coordinate_frequencies
     bd = data.beams
     out = []
@@ -359,8 +432,7 @@ def _radau_step_cost(n: int, steps: int = 30) -> float:
 
 
 def vibration(arrays, lay, modes, acc, yielding=()):
-    """How the run's vibration sits in its state: (frequencies omega (m,), displacement amplitude of
-    every integrated coordinate in every vibration (n_dyn, m), the Mode nearest each in frequency).
+    """How the run's vibration sits in its state: its frequencies, amplitudes and nearest modes.
 
     The vibrations are the modes of the linearised system at the start, K phi = omega^2 M phi,
     with M the reduced mass matrix of the integrated coordinates there (``arrays.work.Mred``,
@@ -371,6 +443,29 @@ def vibration(arrays, lay, modes, acc, yielding=()):
     coordinate its shape holds, not only its own mode's: through the mass matrix a transverse
     vibration also turns the frame, and the other modes of the beam with it. Where a beam's grid
     yields (``yielding``), its dynamic axial modes also vibrate with ``YIELD_AXIAL_VELOCITY``.
+
+    Parameters
+    ----------
+    arrays : model.Records
+        The model's records, their work record left by a right-hand side at the initial state.
+    lay : model.Layout
+        Where each beam's coordinates sit.
+    modes : list of Mode
+        The integrated modes (``integrated_modes``).
+    acc : numpy.ndarray
+        Shape (n_dyn,): the integrated coordinates' accelerations at the start; entries that
+        are not finite count as zero.
+    yielding : collection of int, optional
+        The beams whose grid yields.
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Shape (m,): the vibrations' frequencies (rad/s).
+    amplitude : numpy.ndarray
+        Shape (n_dyn, m): every integrated coordinate's displacement amplitude in every vibration.
+    made_of : list of Mode
+        Per vibration, the mode nearest it in frequency.
     """
     nd = lay.n_dyn
     Mred = np.array(arrays.work.Mred[:nd, :nd])
@@ -405,9 +500,29 @@ def vibration(arrays, lay, modes, acc, yielding=()):
 
 
 def accuracy_step(system: System, arrays, lay, modes, vibrations, opts: ModalOptions):
-    """The step at which the error norm of the run's vibrations (``vibration``) meets the tolerances,
-    and the mode named for the vibration with the largest share of it; (inf, None) when nothing
-    vibrates.
+    """The step at which the error norm of the run's vibrations meets the tolerances.
+
+    Parameters
+    ----------
+    system : System
+        The system (its gravity and initial rates give the frame angles' typical rates).
+    arrays : model.Records
+        The model's records.
+    lay : model.Layout
+        Where each beam's coordinates sit.
+    modes : list of Mode
+        The integrated modes (``integrated_modes``).
+    vibrations : tuple
+        (omega, amplitude, made_of) as ``vibration`` returns them.
+    opts : ModalOptions
+        The integrator and its tolerances.
+
+    Returns
+    -------
+    step : float
+        The step (s), to 1e-4 relative; inf when nothing vibrates.
+    mode : Mode or None
+        The mode named for the vibration with the largest share of the error; None when nothing vibrates.
 
     Notes
     -----
@@ -610,12 +725,29 @@ def estimate(system: System, duration: float, output_interval: float, options: M
 
 @dataclass(frozen=True)
 class Choice:
-    """A cheaper set of options: the option changed, its new value, and that run's estimate."""
+    """A cheaper set of options: the option changed, its new value, and that run's estimate.
+
+    Parameters
+    ----------
+    key : str
+        The option changed.
+    value : object
+        Its new value.
+    estimate : CostEstimate
+        The run's estimate with it.
+    """
     key: str
     value: object
     estimate: CostEstimate
 
     def describe(self) -> str:
+        """The choice in words, as a scene would write it: 'axial = "quasi-static" (about 4 s)'.
+
+        Returns
+        -------
+        str
+            The option, its value in TOML form and the estimated wall time.
+        """
         value = f'"{self.value}"' if isinstance(self.value, str) else (
             f"[{', '.join(map(str, self.value))}]" if isinstance(self.value, tuple) else f"{self.value}")
         return f"{self.key} = {value} (about {duration_text(self.estimate.seconds)})"
@@ -623,9 +755,34 @@ class Choice:
 
 def cheaper_choices(system: System, duration: float, output_interval: float, options: ModalOptions,
                     probes=(0.5,), snapshot_times=(), current: CostEstimate | None = None) -> list[Choice]:
-    """What else the run could be asked to do, each estimated, cheapest first: quasi-static axial
-    modes, Radau, fewer modes of the stiffest family, the paper's grid, fewer quadrature points,
-    a larger max_step (the ones that apply and that the options allow together)."""
+    """What else the run could be asked to do, each estimated, cheapest first.
+
+    The candidates are quasi-static axial modes, Radau, fewer modes of the family of the mode
+    that sets the step, the paper's grid, fewer quadrature points and no max_step: those that
+    apply, that the options allow together, and that the estimate finds cheaper.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+    duration : float
+        Simulated time (s).
+    output_interval : float
+        Time between output samples (s).
+    options : ModalOptions
+        The run's options.
+    probes : tuple of float, optional
+        Probe points as fractions of the length.
+    snapshot_times : sequence of float, optional
+        The instants the run lands on for pictures.
+    current : CostEstimate or None, optional
+        The run's own estimate, if already made; made here otherwise.
+
+    Returns
+    -------
+    list of Choice
+        The cheaper choices, cheapest first; empty when none is cheaper.
+    """
     current = current or estimate(system, duration, output_interval, options, probes, snapshot_times)
     mode = current.mode
     defaults = ModalOptions()
@@ -658,9 +815,28 @@ def cheaper_choices(system: System, duration: float, output_interval: float, opt
 
 
 def responsible(current: CostEstimate, options: ModalOptions, choices: list[Choice]) -> tuple[str, object]:
-    """The option that makes the run cost what it does: max_step where it sets the step; the grid or
-    the quadrature points where cutting them back saves more than fewer modes would; otherwise
-    the count of the family of the mode that sets the step."""
+    """The option that makes the run cost what it does.
+
+    That is max_step where it sets the step; the grid or the quadrature points where cutting
+    them back saves more than fewer modes would; otherwise the count of the family of the mode
+    that sets the step.
+
+    Parameters
+    ----------
+    current : CostEstimate
+        The run's estimate.
+    options : ModalOptions
+        The run's options.
+    choices : list of Choice
+        The cheaper choices (``cheaper_choices``).
+
+    Returns
+    -------
+    key : str
+        The option's name.
+    value : object
+        Its value in ``options``.
+    """
     if current.limited_by == "max_step":
         return "max_step", options.max_step
     by_key = {c.key: c for c in choices}
