@@ -171,8 +171,22 @@ def points_per_piece(points: int, pieces: int) -> int:
 class Enrichment:
     """The shapes added to a family's first ``n_modes`` transverse modes, on a unit beam.
 
-    ``coefficients`` (n_modes + raw shapes, n_extra) gives each added shape as a combination of the
-    modes and the raw static and local shapes, all evaluated at xi = x / l.
+    Parameters
+    ----------
+    family : str
+        The transverse mode family (``modes.TRANSVERSE_FAMILIES``).
+    n_modes : int
+        The modes the shapes are orthonormalised against.
+    static : tuple of str
+        The static loads whose raw shapes were offered (``static_loads``), one each.
+    local : int
+        The local functions offered (0 for none).
+    kept : tuple of int
+        Indices of the raw shapes kept (static ones first, then local ones): a raw shape that is
+        numerically dependent on the modes and the shapes before it is dropped.
+    coefficients : numpy.ndarray
+        Shape (n_modes + len(kept), n_extra): each added shape as a combination of the modes and
+        the kept raw shapes, all evaluated at xi = x / l.
     """
     family: str
     n_modes: int
@@ -183,6 +197,7 @@ class Enrichment:
 
     @property
     def n_extra(self) -> int:
+        """The number of shapes added."""
         return self.coefficients.shape[1]
 
     @property
@@ -192,14 +207,27 @@ class Enrichment:
 
     @property
     def kept_static(self) -> tuple:
+        """The static loads whose shapes were kept, in the order of ``static``."""
         return tuple(self.static[i] for i in self.kept if i < len(self.static))
 
     @property
     def kept_local(self) -> int:
+        """The number of local functions kept."""
         return sum(1 for i in self.kept if i >= len(self.static))
 
     def raw(self, xi):
-        """Value, slope and curvature of every raw static and local shape at xi, each (len(xi), count)."""
+        """Value, slope and curvature of every raw static and local shape at xi, on the unit beam.
+
+        Parameters
+        ----------
+        xi : numpy.ndarray
+            Shape (n_points,): fractions x / l of the length.
+
+        Returns
+        -------
+        value, slope, curvature : numpy.ndarray
+            Each of shape (n_points, len(static) + local), the static shapes first; derivatives by xi.
+        """
         cols = [[], [], []]
         for polys in _static_polynomials(self.family, self.static):
             for k, p in enumerate(polys):
@@ -249,6 +277,7 @@ def enrichment(family: str, n_modes: int, static: tuple = (), local: int = 0) ->
     Returns
     -------
     Enrichment or None
+        The added shapes (cached per arguments); None when neither static nor local shapes are asked for.
     """
     if not static and not local:
         return None

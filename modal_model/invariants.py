@@ -20,10 +20,25 @@ from .system import Beam
 
 @dataclass
 class ShapeFunctions:
-    """phi1, phi2 and their derivatives as functions of x, each returning (len(x), n).
+    """The shape functions phi1, phi2 and their derivatives as functions of x, each (len(x), n).
 
-    ``n_transverse`` counts the family's modes; ``enrichment`` (``bases.Enrichment``, None for the
-    paper's basis) adds its shapes after them.
+    Called at x (m), it returns (phi1, phi1', phi2, phi2', phi2''), each of shape (len(x), n),
+    zero in the other direction's slots.
+
+    Parameters
+    ----------
+    length : float
+        The beam's length l (m).
+    n_axial : int
+        Axial modes (0 when they are rigid).
+    n_transverse : int
+        The transverse family's modes.
+    axial_family : str
+        The axial mode family (``modes.AXIAL_FAMILIES``).
+    transverse_family : str
+        The transverse mode family (``modes.TRANSVERSE_FAMILIES``).
+    enrichment : bases.Enrichment or None, optional
+        Shapes added after the transverse modes; None (the default) for the paper's basis.
     """
     length: float
     n_axial: int
@@ -34,10 +49,12 @@ class ShapeFunctions:
 
     @property
     def n_extra(self) -> int:
+        """The number of added transverse shapes (0 for the paper's basis)."""
         return self.enrichment.n_extra if self.enrichment is not None else 0
 
     @property
     def n(self) -> int:
+        """The length of the modal vector p: axial modes, transverse modes and added shapes."""
         return self.n_axial + self.n_transverse + self.n_extra
 
     def transverse(self, x):
@@ -92,7 +109,21 @@ class ShapeFunctions:
         return phi1, dphi1, phi2, dphi2, ddphi2
 
     def foreshortening(self, x, points: int = 48):
-        """H(x) = int_0^x phi2'^T phi2' dxi for every x, shape (len(x), n, n)."""
+        """H(x) = int_0^x phi2'^T phi2' dxi for every x, shape (len(x), n, n).
+
+        Parameters
+        ----------
+        x : array_like
+            Reference coordinates (m), shape (n_points,).
+        points : int, optional
+            Gauss points of the inner rule on each [0, x]; with local functions, the count that
+            sets each piece's (``bases.points_per_piece``).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (n_points, n, n), in 1/m; zero outside the transverse block.
+        """
         x = np.atleast_1d(np.asarray(x, float))
         if self.enrichment is not None and self.enrichment.local:
             return self._piecewise_foreshortening(x, points)
@@ -129,6 +160,33 @@ class ShapeFunctions:
 
 @dataclass
 class BeamInvariants:
+    """The constant integrals of one beam (MODEL.md section 2), mu = rho b h, all over 0..l.
+
+    Parameters
+    ----------
+    m : float
+        The mass mu l (kg).
+    E1 : float
+        Its first moment about the first end, int mu x (kg m).
+    J11 : float
+        Its second moment, int mu x^2 (kg m^2).
+    Y1, Y2 : numpy.ndarray
+        Shape (n,): int mu phi1 and int mu phi2 (kg).
+    Z11, Z12 : numpy.ndarray
+        Shape (n,): int mu x phi1 and int mu x phi2 (kg m).
+    W11, W12, W21, W22 : numpy.ndarray
+        Shape (n, n): int mu phi_a^T phi_b for a, b in {1, 2} (kg).
+    C : numpy.ndarray
+        Shape (n, n): int mu (l - x) phi2'^T phi2' (kg/m).
+    D : numpy.ndarray
+        Shape (n, n): 1/2 int mu (l^2 - x^2) phi2'^T phi2' (kg).
+    K : numpy.ndarray
+        Shape (n, n): the modal stiffness int [E S phi1'^T phi1' + E I phi2''^T phi2''] (N/m).
+    H_tip : numpy.ndarray
+        Shape (n, n): the foreshortening matrix at the tip, H(l) = int phi2'^T phi2' (1/m).
+    N : numpy.ndarray
+        Shape (n, n, n): N[i, k, j] = int mu phi1_i H_kj, the foreshortening's share of M_pp (kg/m).
+    """
     m: float
     E1: float
     J11: float
@@ -149,7 +207,18 @@ class BeamInvariants:
 
 @lru_cache(maxsize=None)
 def gauss_legendre(points: int):
-    """Nodes and weights on [-1, 1], computed once per count: numpy's eigenvalue route is most of a build."""
+    """Nodes and weights on [-1, 1], computed once per count: numpy's eigenvalue route is most of a build.
+
+    Parameters
+    ----------
+    points : int
+        The number of nodes.
+
+    Returns
+    -------
+    nodes, weights : numpy.ndarray
+        Each of shape (points,), read-only (they are cached and shared).
+    """
     g, w = np.polynomial.legendre.leggauss(points)
     g.flags.writeable = False
     w.flags.writeable = False
@@ -157,6 +226,20 @@ def gauss_legendre(points: int):
 
 
 def gauss_on_beam(length: float, points: int):
+    """The Gauss-Legendre rule on [0, l].
+
+    Parameters
+    ----------
+    length : float
+        The beam's length l (m).
+    points : int
+        The number of nodes.
+
+    Returns
+    -------
+    x, w : numpy.ndarray
+        Nodes and weights (both m), each of shape (points,).
+    """
     g, w = gauss_legendre(points)
     return 0.5 * length * (g + 1.0), 0.5 * length * w
 
@@ -165,9 +248,22 @@ def beam_invariants(beam: Beam, shapes: ShapeFunctions, points: int = 48,
                     inner_points: int | None = None) -> BeamInvariants:
     """Every constant of the mass matrix, the right-hand side and the stiffness.
 
-    ``points`` Gauss points on the beam (ModalOptions.gauss_points integrate every product to
-    round-off); ``inner_points`` those of the foreshortening's inner rule on each [0, x] (as many
-    as ``points`` if not given; ModalOptions.foreshortening_points).
+    Parameters
+    ----------
+    beam : Beam
+        The beam: length, section, Young's modulus and density.
+    shapes : ShapeFunctions
+        Its shape functions.
+    points : int, optional
+        Gauss points on the beam (``ModalOptions.gauss_points`` integrate every product to round-off).
+    inner_points : int or None, optional
+        Those of the foreshortening's inner rule on each [0, x]; as many as ``points`` if not
+        given (``ModalOptions.foreshortening_points``).
+
+    Returns
+    -------
+    BeamInvariants
+        The beam's invariants.
     """
     l, mu = beam.length, beam.mass_per_length
     x, w = shapes.rule(points)
