@@ -96,20 +96,52 @@ def _end_value(records, lay, b, end, component, q):
 def solve_static(system: System, options: ModalOptions | None = None, load_steps: int = 20,
                  control: dict | None = None, probes=(0.5,), rtol: float = 1e-10, max_iterations: int = 30,
                  max_cuts: int = 10, progress=None) -> ModalResult:
-    """Load-stepped equilibrium; the result's ``t`` holds the step fractions 0, 1/load_steps, ..., 1
-    (the load factor under load control) and its series the compared columns there, with
-    omega zero and the load factor as ``load_factor``.
+    """Load-stepped static equilibrium of the modal model, by Newton's method on its reduced equations.
 
-    control: None for load control up to lambda = 1, or dict(beam=b, end="tip"|"root",
-    component="x"|"y"|"theta", value=target) to prescribe that end's coordinate instead.
     A step that does not converge is halved (at most ``max_cuts`` times in a row); the result
     then holds the steps reached, with a status saying where it stopped and a validity "invalid
     from t = <the step fraction reached>: ..." that says why.
 
-    ``progress(s, 1)`` is called with the step fraction s reached after every landed step and,
-    between them, at least every quarter second or so of wall time (within the Newton iterations
-    and the Jacobian's columns); one that raises StopIteration stops the solve there, with
-    status "stopped at t = <the step fraction> by the caller" and t_fail that fraction.
+    Parameters
+    ----------
+    system : System
+        The beams, joints, gravity and end loads (their ramps do not apply: every load grows with
+        the load factor); the initial angles are the solve's start.
+    options : ModalOptions, optional
+        The model's options (``ModalOptions()`` if not given).
+    load_steps : int, optional
+        The landed steps: the step fractions 0, 1/load_steps, ..., 1.
+    control : dict or None, optional
+        None for load control up to load factor 1, or dict(beam=b, end="tip" | "root",
+        component="x" | "y" | "theta", value=target) to prescribe that end's global coordinate
+        (m) or section angle (rad) instead, in equal steps from its unloaded value to ``value``.
+    probes : tuple of float, optional
+        Probe points as fractions of the length; the midspan (0.5) is always one.
+    rtol : float, optional
+        The Newton tolerance on the residual, relative to the full load's generalised forces.
+    max_iterations : int, optional
+        Newton iterations per step before the step is halved.
+    max_cuts : int, optional
+        Halvings of a step in a row before the solve stops.
+    progress : callable or None, optional
+        ``progress(s, 1)``, called with the step fraction s reached after every landed step and,
+        between them, about every quarter second of wall time (within the Newton iterations and
+        the Jacobian's columns); one that raises StopIteration stops the solve there, with status
+        "stopped at t = <the step fraction> by the caller" and t_fail that fraction.
+
+    Returns
+    -------
+    ModalResult
+        ``t`` holds the landed step fractions (the load factor under load control), ``series``
+        the compared columns there (omega zero) and ``load_factor``; stats hold the wall time,
+        the steps and the Newton iterations; metadata says ``analysis = "static"`` and the abscissa.
+
+    Raises
+    ------
+    ValueError
+        When ``control`` names an end other than "tip" or "root" or a component not in ``COMPONENTS``.
+    OptionError
+        When the options do not fit the system (``model.build``).
     """
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))
