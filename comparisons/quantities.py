@@ -23,7 +23,19 @@ PLASTIC_PREFIXES = ("eps_p_",)
 
 
 def kind(column: str) -> str:
-    """"oscillating", "plastic", "energy" or "other" for a result column."""
+    """How a result column behaves, for the metrics that apply to it.
+
+    Parameters
+    ----------
+    column : str
+        A result column's name.
+
+    Returns
+    -------
+    str
+        "oscillating" (``OSCILLATING_PREFIXES``), "plastic" (``PLASTIC_PREFIXES``), "energy"
+        (``ENERGIES`` or any E_ column) or "other" (tip positions, the load factor).
+    """
     if column.startswith(OSCILLATING_PREFIXES):
         return "oscillating"
     if column.startswith(PLASTIC_PREFIXES):
@@ -34,7 +46,18 @@ def kind(column: str) -> str:
 
 
 def is_per_beam(column: str) -> bool:
-    """A column of MODEL.md section 4, a probe or a tip position: a beam's, not an energy or the load factor."""
+    """Whether a column is a beam's (MODEL.md section 4, a probe, a tip position), not an energy or the load factor.
+
+    Parameters
+    ----------
+    column : str
+        A result column's name.
+
+    Returns
+    -------
+    bool
+        True for a beam's column.
+    """
     return kind(column) != "energy" and column != LOAD_FACTOR
 
 
@@ -43,11 +66,44 @@ ENERGY_QUANTITY = "energy"
 
 
 def probe_tag(x: float) -> str:
+    """How a probe's position is named in its columns.
+
+    Parameters
+    ----------
+    x : float
+        The probe's position as a fraction of the beam's length.
+
+    Returns
+    -------
+    str
+        "mid" at the midspan, "at_<x>" elsewhere ("at_0.25").
+    """
     return "mid" if x == MIDSPAN else f"at_{x:g}"
 
 
 def probe_column(quantity: str, x: float, beam: int) -> str:
-    """The column of a probed quantity ("w", "M", "eps_p_bot", "eps_p_top") at fraction x of beam (from 1)."""
+    """The column of a probed quantity at fraction x of a beam.
+
+    Parameters
+    ----------
+    quantity : {"w", "M", "eps_p_bot", "eps_p_top"}
+        The probed quantity (``PROBED``).
+    x : float
+        The probe's position as a fraction of the beam's length.
+    beam : int
+        The beam, from 1.
+
+    Returns
+    -------
+    str
+        "w_mid_1", "eps_p_bot_1" (the midspan's plastic strains keep MODEL.md's names),
+        "M_at_0.25_2", ...
+
+    Raises
+    ------
+    ValueError
+        When ``quantity`` is not probed.
+    """
     if quantity not in PROBED:
         raise ValueError(f"{quantity!r} is not probed; the probed quantities are {', '.join(PROBED)}")
     if x == MIDSPAN:
@@ -56,9 +112,25 @@ def probe_column(quantity: str, x: float, beam: int) -> str:
 
 
 def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True, static: bool = False) -> list[str]:
-    """The compared columns of one beam (from 1): angle, angular velocity (not in a static
-    analysis, where it is zero), each probe's deflection, moment and (for a beam that can yield)
-    plastic strains, and the tip's global position."""
+    """The compared columns of one beam, in the order the pages list them.
+
+    Parameters
+    ----------
+    beam : int
+        The beam, from 1.
+    probes : sequence of float, optional
+        Probe positions as fractions of the length; the midspan is always first.
+    plastic : bool, optional
+        Whether the beam can yield: its probes' plastic strains are compared.
+    static : bool, optional
+        A static analysis: no angular velocity (it is zero).
+
+    Returns
+    -------
+    list of str
+        The angle, the angular velocity, each probe's deflection, moment and plastic strains,
+        and the tip's global x and y.
+    """
     cols = [f"theta_{beam}"] + ([] if static else [f"omega_{beam}"])
     for x in (MIDSPAN, *(p for p in probes if p != MIDSPAN)):
         cols += [probe_column(q, x, beam) for q in PROBED if plastic or q not in PLASTIC]
@@ -66,8 +138,25 @@ def beam_columns(beam: int, probes=(MIDSPAN,), plastic: bool = True, static: boo
 
 
 def split_acceptance_key(key: str) -> tuple[str, str]:
-    """("w_at_0.25_1", "max_rel") for "w_at_0.25_1.max_rel": split at the last dot, so that
-    probe columns, whose names hold a dot, work. ValueError without a dot."""
+    """Split an acceptance key "<quantity>.<metric>" at its last dot, so that probe columns (which hold a dot) work.
+
+    Parameters
+    ----------
+    key : str
+        An acceptance key, "w_at_0.25_1.max_rel".
+
+    Returns
+    -------
+    quantity : str
+        "w_at_0.25_1".
+    metric : str
+        "max_rel".
+
+    Raises
+    ------
+    ValueError
+        When the key has no dot, or nothing before it.
+    """
     quantity, dot, metric = key.rpartition(".")
     if not dot or not quantity:
         raise ValueError(f"{key!r} is not '<quantity>.<metric>'")
