@@ -32,11 +32,44 @@ class Checker:
         self.path = path
 
     def fail(self, key, message):
-        """Raise the SceneError of ``key`` in this file."""
+        """Raise the SceneError of ``key`` in this file.
+
+        Parameters
+        ----------
+        key : str
+            The key, a path such as ``beams[2].length``.
+        message : str
+            What is wrong and what is allowed.
+
+        Raises
+        ------
+        SceneError
+            Always, naming the file, the key and the message.
+        """
         raise SceneError(self.path, key, message)
 
     def table(self, value, key, allowed):
-        """A table whose keys are all in ``allowed`` (the first unknown one fails)."""
+        """A table whose keys are all in ``allowed`` (the first unknown one fails).
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names. Empty for the top level.
+        allowed : collection of str
+            The keys allowed in it.
+
+        Returns
+        -------
+        dict
+            ``value``.
+
+        Raises
+        ------
+        SceneError
+            When it is not a table, or holds a key not allowed (the error lists the allowed ones).
+        """
         if not isinstance(value, dict):
             self.fail(key, f"must be a table, got {type(value).__name__}")
         for k in value:
@@ -46,7 +79,27 @@ class Checker:
         return value
 
     def number(self, value, key, kind):
-        """A finite number within RANGES[kind], as a float."""
+        """A finite number within RANGES[kind], as a float.
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names.
+        kind : str
+            Its range's name in ``schema.RANGES``.
+
+        Returns
+        -------
+        float
+            ``value``.
+
+        Raises
+        ------
+        SceneError
+            When it is not a finite number (a boolean is not one) or is out of its range.
+        """
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             self.fail(key, f"{value!r} must be a finite number")
         value = float(value)
@@ -57,13 +110,53 @@ class Checker:
         return value
 
     def vector(self, value, key, kind):
-        """Two numbers [x, y], each within RANGES[kind], as a tuple."""
+        """Two numbers [x, y], each within RANGES[kind], as a tuple.
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names.
+        kind : str
+            The range's name in ``schema.RANGES``, for both numbers.
+
+        Returns
+        -------
+        (float, float)
+            ``value``.
+
+        Raises
+        ------
+        SceneError
+            When it is not a list of two numbers, or one of them fails ``number``.
+        """
         if not isinstance(value, list) or len(value) != 2:
             self.fail(key, f"{value!r} must be two numbers [x, y]")
         return tuple(self.number(v, f"{key}[{i}]", kind) for i, v in enumerate(value))
 
     def string(self, value, key, choices=None):
-        """A string, one of ``choices`` where they are given."""
+        """A string, one of ``choices`` where they are given.
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names.
+        choices : sequence of str or None, optional
+            The strings allowed; any string when None or empty.
+
+        Returns
+        -------
+        str
+            ``value``.
+
+        Raises
+        ------
+        SceneError
+            When it is not a string, or not one of ``choices``.
+        """
         if not isinstance(value, str):
             self.fail(key, f"{value!r} must be a string")
         if choices and value not in choices:
@@ -71,7 +164,25 @@ class Checker:
         return value
 
     def name(self, value, key):
-        """Text that ends up in file names, HDF5 attributes and pages: printable, one line, not too long."""
+        """Text that ends up in file names, HDF5 attributes and pages: printable, one line, not too long.
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names.
+
+        Returns
+        -------
+        str
+            ``value``.
+
+        Raises
+        ------
+        SceneError
+            When it is not a string, holds a control character, or is longer than ``MAX_NAME_LENGTH``.
+        """
         self.string(value, key)
         bad = [c for c in value if unicodedata.category(c) in ("Cc", "Cs")]
         if bad:
@@ -81,14 +192,58 @@ class Checker:
         return value
 
     def required(self, table, key, prefix):
-        """``table[key]``, which must be there; ``prefix`` is the table's own key."""
+        """``table[key]``, which must be there.
+
+        Parameters
+        ----------
+        table : dict
+            The table read.
+        key : str
+            The key required in it.
+        prefix : str
+            The table's own key, for the error's path; empty for the top level.
+
+        Returns
+        -------
+        object
+            The value, unchecked.
+
+        Raises
+        ------
+        SceneError
+            When the key is missing.
+        """
         if key not in table:
             self.fail(f"{prefix}.{key}" if prefix else key, "is required")
         return table[key]
 
     def number_list(self, value, key, kind, limit, what):
-        """A non-empty list of at most ``limit`` different numbers within RANGES[kind], as floats;
-        ``what`` says what they are, for the error of a missing list."""
+        """A non-empty list of at most ``limit`` different numbers within RANGES[kind], as floats.
+
+        Parameters
+        ----------
+        value : object
+            The value read.
+        key : str
+            The value's key, a path such as ``beams[2].length``, which an error names.
+        kind : str
+            The range's name in ``schema.RANGES``, for every entry.
+        limit : int
+            The most entries allowed.
+        what : str
+            What the numbers are, for the error of a missing or empty list.
+
+        Returns
+        -------
+        list of float
+            The entries, in their order.
+
+        Raises
+        ------
+        SceneError
+            When it is not a non-empty list, holds more than ``limit`` entries, an entry fails
+            ``number``, or an entry repeats an earlier one.
+        """
         if not isinstance(value, list) or not value:
             self.fail(key, f"must be a non-empty list of {what}")
         if len(value) > limit:
