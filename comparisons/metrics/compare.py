@@ -26,7 +26,7 @@ FAST_CHANGES = 4                           # the paper's two, and the two of the
 class Comparison:
     """The metrics of one scene's model against its reference.
 
-    Attributes
+    Parameters
     ----------
     scene : comparisons.scenes.reader.Scene
         The scene both runs simulate.
@@ -54,15 +54,34 @@ class Comparison:
 
     @property
     def passed(self) -> bool:
+        """Whether every acceptance limit was met (none failed)."""
         return not self.failures
 
     def row(self, quantity: str) -> dict:
+        """The metrics of one compared column.
+
+        Parameters
+        ----------
+        quantity : str
+            The column's name.
+
+        Returns
+        -------
+        dict
+            Its row of ``rows``.
+
+        Raises
+        ------
+        StopIteration
+            When no row is of that quantity.
+        """
         return next(r for r in self.rows if r["quantity"] == quantity)
 
 
 def compared_columns(scene, modal: dict, fem: dict) -> list[str]:
-    """The columns of MODEL.md section 4, at the midspan and every probe, that both runs hold;
-    plastic strain only where a beam can yield.
+    """The columns of MODEL.md section 4, at the midspan and every probe, that both runs hold.
+
+    Plastic strain is compared only where a beam can yield.
 
     Parameters
     ----------
@@ -83,7 +102,7 @@ def compared_columns(scene, modal: dict, fem: dict) -> list[str]:
 
 
 def outer_angular_acceleration(t, series: dict) -> np.ndarray:
-    """alpha of the last beam of the chain, from its omega series.
+    """The angular acceleration alpha of the last beam of the chain, from its omega series.
 
     Parameters
     ----------
@@ -143,6 +162,7 @@ def compare_scene(scene, t_modal, modal: dict, t_fem, fem: dict) -> Comparison:
     Returns
     -------
     Comparison
+        The metric rows, energy balances, fast-change times and the acceptance limits not met.
     """
     columns = compared_columns(scene, modal, fem)
     static = scene.analysis.static
@@ -184,7 +204,19 @@ def energy_rows(energy: dict) -> list[dict]:
 
 
 def format_table(cmp: Comparison) -> str:
-    """The rows and balances as a text table, the registry's terminal metrics as columns."""
+    """The rows and balances as a text table, the registry's terminal metrics as columns.
+
+    Parameters
+    ----------
+    cmp : Comparison
+        The comparison.
+
+    Returns
+    -------
+    str
+        A header, a line per compared column ("-" where a metric does not apply), then a line
+        per model's energy balance.
+    """
     metrics = registry.names(registry.TERMINAL_METRICS)
     head = f"{'quantity':14s}" + "".join(f"{m:>16s}" for m in metrics)
     lines = [head, "-" * len(head)]
@@ -201,7 +233,19 @@ def format_table(cmp: Comparison) -> str:
 
 
 def format_failures(cmp: Comparison) -> str:
-    """The acceptance check in words: how many limits were exceeded, and why."""
+    """The acceptance check in words: how many limits were exceeded, and why.
+
+    Parameters
+    ----------
+    cmp : Comparison
+        The comparison.
+
+    Returns
+    -------
+    str
+        That the scene declares no limits, that all were met, or a table of those exceeded
+        with value, limit and reason.
+    """
     if not cmp.scene.acceptance:
         return "no acceptance thresholds declared in the scene"
     if not cmp.failures:
