@@ -24,7 +24,24 @@ MODAL_INTEGRATORS = ("dopri5", "rk4")
 
 
 def largest_relative_error(result, reference) -> tuple[float, str]:
-    """max |x - x_ref| / max |x_ref| over the compared columns, and the column where it is largest."""
+    """The largest relative error over the compared columns, and the column where it is.
+
+    The error of a column is max |x - x_ref| / max |x_ref|.
+
+    Parameters
+    ----------
+    result : ModalResult
+        The run judged; it holds every column of ``reference``.
+    reference : ModalResult
+        The run it is judged against, at the same output times; its columns of zero peak are skipped.
+
+    Returns
+    -------
+    error : float
+        The largest relative error over the beams' columns (``quantities.is_per_beam``).
+    column : str
+        Where it is largest; empty when no column has a peak.
+    """
     worst, where = 0.0, ""
     for name, ref in reference.series.items():
         if not is_per_beam(name):
@@ -40,8 +57,33 @@ def largest_relative_error(result, reference) -> tuple[float, str]:
 
 def bench_modal(run_modal, scene_names=PAPER_SCENES, duration=None, repeat=3, integrators=MODAL_INTEGRATORS,
                 progress=print) -> list[dict]:
-    """Each scene with its own options and with the cheapest ones, under each explicit integrator;
-    ``run_modal(scene, **overrides)`` runs the model."""
+    """Each scene timed with its own options and with the cheapest ones, under each explicit integrator.
+
+    Each configuration is run once on a short stretch first (so that compiling stays out of
+    the timing), then ``repeat`` times, the fastest kept.
+
+    Parameters
+    ----------
+    run_modal : callable
+        ``run_modal(scene, **overrides)`` runs the model and returns its result.
+    scene_names : sequence of str, optional
+        The scenes, by bundled name; the paper's by default.
+    duration : float or None, optional
+        Simulated time (s) instead of each scene's own.
+    repeat : int, optional
+        Timed runs per configuration.
+    integrators : sequence of str, optional
+        The explicit integrators.
+    progress : callable or None, optional
+        Called with a line per configuration; None for silence.
+
+    Returns
+    -------
+    list of dict
+        One row per scene, options and integrator: the overrides, simulated and wall seconds,
+        wall seconds per simulated second, steps, rejected steps, right-hand sides, status, and
+        the largest relative error against the scene's own options with its column.
+    """
     rows = []
     for name in scene_names:
         scene = load_scene(name)
@@ -73,6 +115,18 @@ def bench_modal(run_modal, scene_names=PAPER_SCENES, duration=None, repeat=3, in
 
 
 def table(rows) -> str:
+    """The benchmark's rows as a fixed-width text table.
+
+    Parameters
+    ----------
+    rows : list of dict
+        As ``bench_modal`` returns them.
+
+    Returns
+    -------
+    str
+        A header and one line per row.
+    """
     lines = [f"{'scene':22s} {'options':17s} {'integrator':10s} {'wall/sim s':>10s} {'steps':>7s} {'rejected':>8s} "
              f"{'rhs':>8s}  error vs scene's options"]
     for r in rows:
