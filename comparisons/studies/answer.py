@@ -12,7 +12,28 @@ from .design import Point
 
 
 def parse_target(argument: str) -> tuple[str, str, float]:
-    """("M_mid_1", "rms_rel", 0.01) for "M_mid_1.rms_rel=0.01"."""
+    """A study's ``--target``: ("M_mid_1", "rms_rel", 0.01) for "M_mid_1.rms_rel=0.01".
+
+    Parameters
+    ----------
+    argument : str
+        QUANTITY.METRIC=VALUE as typed.
+
+    Returns
+    -------
+    quantity : str
+        The compared column.
+    metric : str
+        One of the metrics a study tabulates (``STUDY_METRICS``).
+    limit : float
+        The target, a finite number > 0.
+
+    Raises
+    ------
+    SceneError
+        Naming ``--target`` and the argument, when it is not of that form, the metric is not one
+        a study tabulates, or the value is not a number > 0.
+    """
     key, eq, value = argument.partition("=")
     try:
         quantity, metric = split_acceptance_key(key.strip())
@@ -27,6 +48,18 @@ def parse_target(argument: str) -> tuple[str, str, float]:
 
 
 def toml_value(v) -> str:
+    """An option's value as TOML writes it.
+
+    Parameters
+    ----------
+    v : bool, int, float, str, tuple or list
+        The value.
+
+    Returns
+    -------
+    str
+        true / false, a bracketed list, a quoted and escaped string, or the number's repr.
+    """
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (tuple, list)):
@@ -37,8 +70,28 @@ def toml_value(v) -> str:
 
 
 def scene_with(scene: Scene, point: Point) -> str:
-    """The scene's text with the point's options set in its [modal] or [fem] table (the other
-    lines, comments included, as they were), checked by loading it."""
+    """The scene's text with the point's options set in its model's table, checked by loading it.
+
+    The other lines, comments included, stay as they were; each option set is marked "chosen by
+    beamval study", and a table the scene lacks is added at its end.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    point : Point
+        The configuration: its model names the table ([modal], [fem], ...).
+
+    Returns
+    -------
+    str
+        The new scene text.
+
+    Raises
+    ------
+    SceneError
+        When the new text does not load (``parse_scene``).
+    """
     lines = scene.text.splitlines()
     header = re.compile(r"^\s*\[\s*" + point.model + r"\s*\]\s*(#.*)?$")
     start = next((i for i, line in enumerate(lines) if header.match(line)), None)

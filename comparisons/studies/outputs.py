@@ -14,8 +14,25 @@ JUDGED, REFERENCE = compared_pair()      # the model judged, and its reference
 
 
 def write_outputs(study: Study, out_dir) -> tuple[Path, Path]:
-    """study.csv and study.html in out_dir (refused by folders.FolderError unless it is new, empty
-    or a study folder of beamval's)."""
+    """Write a study's table and page, study.csv and study.html, into its folder.
+
+    Parameters
+    ----------
+    study : Study
+        The study, judged.
+    out_dir : path-like
+        The folder: new, empty, or a study folder of beamval's.
+
+    Returns
+    -------
+    csv_path, html_path : pathlib.Path
+        The two files written.
+
+    Raises
+    ------
+    FolderError
+        When the folder is another's (``folders.claim``).
+    """
     out = folders.claim(out_dir, STUDY)
     csv_path = write_csv(study, out / "study.csv")
     figure6 = {}
