@@ -9,7 +9,7 @@ reports/
     <scene>.html              figures, metric table, acceptance, runs, pictures, scene file
     data/<scene>.<model>.h5   the result files the pages were made from
     data/<scene>.fem.mesh.xdmf (+ .h5)   the FE reference's deformed beams, for ParaView
-    study/                    the small mode study (study.csv, study.html)
+    study/                    the small mode study and the basis study beside it (study.csv, study.html)
 """
 from __future__ import annotations
 
@@ -202,25 +202,45 @@ def accuracy_study(scene_path: str, out_dir: str) -> tuple[str, str]:
 
 
 def _accuracy_study(scene: Scene, out: Path) -> str:
-    from ..studies.design import sweep_points
+    from ..studies.design import point, sweep_points
     from ..studies.page import cost_chart
     from ..studies.outputs import write_outputs
     from ..studies.study import run_study
     try:
-        study = run_study(scene, sweep_points(scene, list(ACCURACY_SWEEP)), out / "study",
+        modes = sweep_points(scene, list(ACCURACY_SWEEP))
+        # the basis study runs in the same study: one reading of the reference, one page, one chart
+        basis = [point(scene, JUDGED, overrides, "report basis study") for overrides in ACCURACY_BASIS]
+        study = run_study(scene, modes + basis, out / "study",
                           reference_file=result_path(out / "data", scene, REFERENCE), jobs=1, store=None,
                           progress=False)
         write_outputs(study, out / "study")
         chart = cost_chart(study, "M_mid_1")
     except Exception as e:                      # the study is a section: its failure must not lose the report
         return f'<p class="fail">The mode study failed: {html.esc(type(e).__name__)}: {html.esc(e)}</p>'
+    enriched = [r for r in study.rows if r["model"] == JUDGED and r.get("local_functions")]
     best = study.cheapest("M_mid_1", "rms_rel", 0.05, JUDGED)
-    text = (f"<p>{len(study.rows)} modal configurations of {html.esc(scene.title)} (1, 3, 6 and 10 transverse "
+    text = (f"<p>{len(modes)} modal configurations of {html.esc(scene.title)} (1, 3, 6 and 10 transverse "
             "modes, two plastic grids), each against this report's FE run of the scene. "
             + (f"The cheapest within 5 % RMS in the midspan moment: {html.esc(best['label'])}, "
                f"{best['wall_s']:.3g} s. " if best else "None is within 5 % RMS in the midspan moment. ")
+            + f"Beside them, a basis study: {len(basis)} configurations of the paper's three modes with local "
+            "shape functions added (docs/bases.md), "
+            + "; ".join(f"{html.esc(_basis_label(r))}: {100 * r['M_mid_1.rms_rel']:.2g} % RMS in the midspan "
+                        f"moment, {100 * r['eps_p_bot_1.rms_rel']:.2g} % in the plastic strain, "
+                        f"{r['wall_s']:.3g} s" for r in enriched)
+            + ". Every basis: <code>beamval study basis SCENE</code>. "
             + 'The whole study: <a href="study/study.html">study/study.html</a> (table: study/study.csv).</p>')
     return text + html.image(chart, "midspan moment error against wall time")
+
+
+# the basis study beside the mode study: the paper's three modes with local functions (docs/bases.md),
+# on grids whose columns put the local functions' knots on cell boundaries; each run under a second
+ACCURACY_BASIS = ({"local_functions": 4, "grid": [32, 10]}, {"local_functions": 8, "grid": [32, 10]})
+
+
+def _basis_label(row: dict) -> str:
+    grid = row.get("grid")
+    return f"{row['local_functions']} local functions" + (f", grid {grid}" if grid else "")
 
 
 def _problem(outcomes: dict) -> str:
