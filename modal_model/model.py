@@ -57,7 +57,21 @@ def basis_of(system: System, opts: ModalOptions) -> bases.Enrichment | None:
 
 
 def basis_metadata(opts: ModalOptions, extra: bases.Enrichment | None) -> dict:
-    """The basis of every beam as a result's metadata: its modes, its added shapes, its size."""
+    """The basis of every beam as a result's metadata: its modes, its added shapes, its size.
+
+    Parameters
+    ----------
+    opts : ModalOptions
+        The run's options (the mode counts).
+    extra : bases.Enrichment or None
+        The shapes added beside the modes (``basis_of``).
+
+    Returns
+    -------
+    dict
+        ``transverse_modes``, ``static_shapes`` (the loads whose shapes were kept), ``local_functions``
+        (those kept), ``transverse_shapes`` (all of them) and ``size`` (the modal vector's length per beam).
+    """
     if extra is None:
         return {"transverse_modes": opts.transverse_modes, "static_shapes": [], "local_functions": 0,
                 "transverse_shapes": opts.transverse_modes, "size": opts.n_axial + opts.transverse_modes}
@@ -224,6 +238,20 @@ def too_few_columns(n1: int, modes: int, what: str = "transverse modes") -> str:
 def columns_off_the_knots(n1: int, local: int) -> str:
     """Why n1 cell columns cannot carry ``local`` local functions, and what to give instead.
 
+    Parameters
+    ----------
+    n1 : int
+        The grid's cell columns.
+    local : int
+        The local functions per beam.
+
+    Returns
+    -------
+    str
+        The refusal's text, naming the next column count that carries them.
+
+    Notes
+    -----
     The local functions' curvature is piecewise linear with knots at (j + 1/2) l / N; a cell column
     that holds a knot samples the curvature's peak at its midpoint, which overestimates the integral of
     its square, so a fully yielded section's tangent exceeds the elastic stiffness and the run diverges

@@ -176,8 +176,10 @@ BASIS_GRID = (96, 20)
 
 
 def basis_design(scene) -> list[dict]:
-    """The ``basis`` preset: every combination of ``BASIS_MODES`` transverse modes, static correction
-    off and on, and ``BASIS_LOCAL`` local functions.
+    """The ``basis`` preset: the modes against static correction against local functions.
+
+    Every combination of ``BASIS_MODES`` transverse modes, static correction off and on, and
+    ``BASIS_LOCAL`` local functions.
 
     Parameters
     ----------
