@@ -32,6 +32,7 @@ def load_scene(path) -> Scene:
     Returns
     -------
     Scene
+        The scene, checked whole (``parse_scene``).
 
     Raises
     ------

@@ -30,8 +30,29 @@ class SceneError(ValueError):
 
 @dataclass(frozen=True)
 class BeamSpec:
-    """One ``[[beams]]`` table, checked: SI units, angles in rad; ``yield_stress`` is None for
-    an elastic material."""
+    """One ``[[beams]]`` table, checked: SI units, angles in rad.
+
+    Parameters
+    ----------
+    name : str
+        The beam's name, by which joints and loads refer to it.
+    length, width, height : float
+        l, b, h (m).
+    youngs_modulus : float
+        E (Pa).
+    density : float
+        rho (kg/m^3).
+    material : {"elastic", "elastic-plastic"}
+        Whether the beam can yield.
+    yield_stress : float or None
+        sigma_y (Pa); None for an elastic material.
+    hardening_modulus : float
+        The linear kinematic hardening modulus (Pa); 0 is perfect plasticity.
+    initial_angle : float
+        The beam's angle at t = 0 (rad).
+    initial_angular_velocity : float
+        Its rate at t = 0 (rad/s).
+    """
     name: str
     length: float
     width: float
@@ -47,7 +68,23 @@ class BeamSpec:
 
 @dataclass(frozen=True)
 class JointSpec:
-    """One ``[[joints]]`` table, checked: what holds the first end of ``beam``."""
+    """One ``[[joints]]`` table, checked: what holds the first end of ``beam``.
+
+    Parameters
+    ----------
+    type : {"pin", "hinge", "clamp"}
+        The joint: the first end pinned to the ground, hinged to the parent's tip, or clamped
+        with a prescribed rotation.
+    beam : str
+        The beam whose first end the joint holds (a hinge's child).
+    parent : str or None, optional
+        A hinge's parent, whose tip carries it; None otherwise.
+    at : (float, float), optional
+        A pin's or clamp's global position (m); the origin by default.
+    rotation : dict, optional
+        A clamp's rotation history: ``kind`` and its parameters (``ROTATION_KEYS``; rad, rad/s,
+        s, Hz); empty for a constant 0 rad.
+    """
     type: str                    # pin | hinge | clamp
     beam: str                    # the beam whose first end the joint holds (the child of a hinge)
     parent: str | None = None
@@ -57,8 +94,21 @@ class JointSpec:
 
 @dataclass(frozen=True)
 class LoadSpec:
-    """One ``[[loads]]`` table, checked: a force and moment on one end of ``beam``, ramped up
-    over ``ramp_time``."""
+    """One ``[[loads]]`` table, checked: a force and moment on one end of ``beam``, ramped up over ``ramp_time``.
+
+    Parameters
+    ----------
+    beam : str
+        The loaded beam's name.
+    end : {"tip", "root"}
+        The loaded end.
+    force : (float, float)
+        The force's global components (N).
+    moment : float
+        The moment, counter-clockwise positive (N m).
+    ramp_time : float
+        The time over which both grow linearly to their full value (s); 0 for at once.
+    """
     beam: str
     end: str
     force: tuple
@@ -68,22 +118,67 @@ class LoadSpec:
 
 @dataclass(frozen=True)
 class Analysis:
-    """[analysis]: "dynamic" (the default) integrates in time; "static" solves equilibrium under the
-    scene's loads and gravity in ``load_steps`` increments, or, with ``control``, prescribes one
-    coordinate of a beam end instead: {beam (a name), end "tip" | "root", component "x" | "y" |
-    "theta", value}."""
+    """The ``[analysis]`` section: a dynamic run in time, or a static equilibrium path.
+
+    Parameters
+    ----------
+    type : {"dynamic", "static"}, optional
+        "dynamic" (the default) integrates in time; "static" solves equilibrium under the scene's
+        loads and gravity.
+    load_steps : int, optional
+        A static analysis's increments.
+    control : dict or None, optional
+        For a static analysis, the beam-end coordinate prescribed instead of the load: {beam (a
+        name), end "tip" | "root", component "x" | "y" | "theta", value (m or rad)}; None for
+        load control.
+    """
     type: str = "dynamic"
     load_steps: int = 20
     control: dict | None = None
 
     @property
     def static(self) -> bool:
+        """Whether the analysis is static."""
         return self.type == "static"
 
 
 @dataclass(frozen=True)
 class Scene:
-    """A scene file, checked whole: everything a run of any model needs."""
+    """A scene file, checked whole: everything a run of any model needs.
+
+    Parameters
+    ----------
+    path : str
+        The file it was read from.
+    text : str
+        Its text, whose sha256 a result records.
+    title : str
+        Its title (the file's path or stem where it gives none).
+    duration : float
+        Simulated time (s); 1 for a static analysis's step fractions.
+    output_interval : float
+        Time between output samples (s), or a static analysis's step fraction.
+    gravity : (float, float)
+        The acceleration of gravity, global components (m/s^2).
+    beams : tuple of BeamSpec
+        The beams.
+    joints : tuple of JointSpec
+        The joints, one holding each beam's first end.
+    loads : tuple of LoadSpec
+        The end loads.
+    probes : tuple of float
+        The ``[output]`` probes: positions along each beam as fractions of its length ((0.5,) by default).
+    model_options : dict
+        A model's name to its section's options, as the model checked them.
+    acceptance : dict
+        Each acceptance key "<quantity>.<metric>" to its upper bound.
+    picture_times : tuple of float, optional
+        The instants (s) the report draws the beams at.
+    analysis : Analysis, optional
+        The analysis; dynamic by default.
+    expect : str or None, optional
+        The outcome the scene declares (``EXPECTATIONS``); None where it declares none.
+    """
     path: str
     text: str
     title: str
@@ -102,13 +197,42 @@ class Scene:
 
     @property
     def name(self) -> str:
+        """The scene's name: its file's stem."""
         return Path(self.path).stem
 
     def options_of(self, model: str) -> dict:
-        """The scene's own options for ``model`` (its ``[model]`` section), empty where it has none."""
+        """The scene's own options for ``model`` (its ``[model]`` section), empty where it has none.
+
+        Parameters
+        ----------
+        model : str
+            The model's name.
+
+        Returns
+        -------
+        dict
+            A copy of the section's options.
+        """
         return dict(self.model_options.get(model, {}))
 
     def beam_index(self, name: str) -> int:
+        """The index of a beam in ``beams``, by its name.
+
+        Parameters
+        ----------
+        name : str
+            The beam's name.
+
+        Returns
+        -------
+        int
+            Its index, from 0.
+
+        Raises
+        ------
+        ValueError
+            When no beam has that name.
+        """
         return [b.name for b in self.beams].index(name)
 
 
@@ -141,7 +265,19 @@ MATERIALS = ("elastic", "elastic-plastic")
 
 @dataclass(frozen=True)
 class Range:
-    """The values a number may take: low < x (or low <= x) and x <= high, in unit."""
+    """The values a number may take: low < x (or low <= x) and x <= high, in unit.
+
+    Parameters
+    ----------
+    low, high : float
+        The bounds.
+    unit : str
+        The number's unit, for messages and the documentation; empty for none.
+    low_open : bool, optional
+        The lower bound itself is not allowed.
+    why : str, optional
+        A further condition or reason, said with the range.
+    """
     low: float
     high: float
     unit: str
@@ -149,9 +285,28 @@ class Range:
     why: str = ""
 
     def holds(self, x: float) -> bool:
+        """Whether a number lies in the range.
+
+        Parameters
+        ----------
+        x : float
+            The number.
+
+        Returns
+        -------
+        bool
+            True when it does.
+        """
         return (x > self.low if self.low_open else x >= self.low) and x <= self.high
 
     def text(self) -> str:
+        """The range in words: "0 < x <= 1e+04 s".
+
+        Returns
+        -------
+        str
+            Both bounds with their comparisons and the unit.
+        """
         unit = f" {self.unit}" if self.unit else ""
         return f"{self.low:g} {'<' if self.low_open else '<='} x <= {self.high:g}{unit}"
 

@@ -16,7 +16,9 @@ from .schema import (ANALYSES, ANALYSIS_KEYS, CONTROL_COMPONENTS, CONTROL_KEYS, 
 
 
 def acceptance_limits(check: Checker, table, beams, probes, static) -> dict:
-    """``"<quantity>.<metric>" = limit``: an upper bound on |metric| of the judged result against
+    """The ``[acceptance]`` section: each key's upper bound on a metric, checked.
+
+    A key ``"<quantity>.<metric>" = limit`` is an upper bound on |metric| of the judged result against
     the reference, e.g. ``"w_mid_1.max_rel" = 0.1`` or ``"w_at_0.25_1.max_rel" = 0.1`` for a
     probe; ``"energy.judged_rel_residual"`` and ``"energy.reference_rel_residual"`` bound the
     judged result's and the reference's own energy-balance residuals. The old names of those
@@ -62,8 +64,9 @@ def acceptance_limits(check: Checker, table, beams, probes, static) -> dict:
 
 
 def model_sections(check: Checker, raw: dict) -> dict:
-    """Each model section of the file as a table, by the installed model's name (checked later,
-    by the model, against the scene it belongs to).
+    """Each model section of the file as a table, by the installed model's name.
+
+    The sections are checked later, by the model, against the scene they belong to.
 
     Parameters
     ----------
@@ -92,9 +95,10 @@ def model_sections(check: Checker, raw: dict) -> dict:
 
 
 def checked_options(scene: Scene, model: str, overrides: dict, origin: str) -> dict:
-    """One model's options for this scene with ``overrides`` over its own section, checked by the
-    model against the scene; a SceneError names ``origin`` (say, the file, or the command-line
-    argument that asked for them) and the key.
+    """One model's options for this scene with ``overrides`` over its own section, checked by the model.
+
+    The model checks them against the scene; a SceneError names ``origin`` (say, the file, or
+    the command-line argument that asked for them) and the key.
 
     Parameters
     ----------
@@ -153,8 +157,10 @@ def output_sample_count(check: Checker, duration: float, interval: float) -> int
 
 
 def analysis_settings(check: Checker, table) -> Analysis:
-    """The ``[analysis]`` section: dynamic (no other key), or static with its load steps and,
-    where given, the controlled coordinate (whose beam ``parse`` checks once the beams are known).
+    """The ``[analysis]`` section: dynamic, or static with its load steps and controlled coordinate.
+
+    A dynamic analysis has no other key; a static one its load steps and, where given, the
+    controlled coordinate (whose beam ``parse`` checks once the beams are known).
 
     Parameters
     ----------
@@ -166,6 +172,7 @@ def analysis_settings(check: Checker, table) -> Analysis:
     Returns
     -------
     Analysis
+        The analysis's type and, for a static one, its settings.
     """
     table = check.table(table, "analysis", ANALYSIS_KEYS)
     kind = check.string(table.get("type", "dynamic"), "analysis.type", ANALYSES)
