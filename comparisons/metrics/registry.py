@@ -36,15 +36,15 @@ DYNAMIC = ("dynamic",)
 class SeriesPair:
     """One compared column, model and reference on their common grid: what a series metric reads.
 
-    Attributes
+    Parameters
     ----------
     t, ref, model : numpy.ndarray
         The common times (s) and both series on them.
-    min_frequency_hz : float or None
+    min_frequency_hz : float or None, optional
         The lowest frequency a dominant frequency may have; None for 3 / (common span).
-    values : dict of str to float
+    values : dict of str to float, optional
         The metrics of this column computed so far, for the metrics derived from them.
-    notes : list of str
+    notes : list of str, optional
         Why a value is nan, where that is not self-evident.
     """
     t: np.ndarray
@@ -56,15 +56,24 @@ class SeriesPair:
 
     @property
     def frequency_floor(self) -> float:
-        """min_frequency_hz, or 3 / (common span): a peak with fewer than three periods in the
-        record is the slow swing, not a vibration, and is resolved to no better than 1e-2 of a
-        spectral bin anyway."""
+        """The lowest frequency a dominant frequency may have (Hz): min_frequency_hz, or 3 / (common span).
+
+        A peak with fewer than three periods in the record is the slow swing, not a vibration,
+        and is resolved to no better than 1e-2 of a spectral bin anyway; 0 for a record of one time.
+        """
         if self.min_frequency_hz is not None:
             return self.min_frequency_hz
         span = self.t[-1] - self.t[0] if self.t.size > 1 else 0.0
         return 3.0 / span if span > 0 else 0.0
 
     def note(self, text: str):
+        """Note why a value is nan, once.
+
+        Parameters
+        ----------
+        text : str
+            The reason.
+        """
         if text not in self.notes:
             self.notes.append(text)
 
@@ -73,7 +82,7 @@ class SeriesPair:
 class Metric:
     """One metric.
 
-    Attributes
+    Parameters
     ----------
     name : str
         Its key in a comparison's rows, in acceptance keys ("w_mid_1.max_rel") and study columns.
@@ -89,10 +98,10 @@ class Metric:
         Its unit; "as the quantity" for the compared column's own unit, "-" for a ratio.
     doc : str
         What it is, in one line.
-    on_page, in_terminal, in_study : bool
+    on_page, in_terminal, in_study : bool, optional
         Whether the report's metric table, ``beamval compare``'s table and a study's table
         (and so its ``--target``) show it.
-    role : str or None
+    role : str or None, optional
         For a balance metric, whose balance it reads: "judged" (the result judged, whichever
         model or imported code made it) or "reference" (what it is judged against).
     """
@@ -110,12 +119,27 @@ class Metric:
 
     @property
     def model(self) -> str | None:
-        """The key of the balance it reads in a comparison's ``energy`` (`compare.Comparison`),
-        which names the judged slot and the reference's after the default pair."""
+        """The key of the balance it reads in a comparison's ``energy``; None for a series metric.
+
+        The keys of ``energy`` (`compare.Comparison`) name the judged slot and the reference's after the default pair (``ENERGY_SLOTS``).
+        """
         return ENERGY_SLOTS[self.role] if self.role else None
 
     def applies(self, kind: str, static: bool) -> bool:
-        """Whether it applies to a column of this kind in a static (or dynamic) analysis."""
+        """Whether it applies to a column of this kind in a static (or dynamic) analysis.
+
+        Parameters
+        ----------
+        kind : str
+            The column's kind (`quantities.kind`), or "balance".
+        static : bool
+            A static analysis rather than a dynamic one.
+
+        Returns
+        -------
+        bool
+            True where both its kinds and its analyses hold them.
+        """
         return kind in self.kinds and ("static" if static else "dynamic") in self.analyses
 
 
@@ -215,12 +239,33 @@ STUDY_METRICS = tuple(m for m in METRICS if m.in_study)
 
 
 def names(metrics=METRICS) -> tuple[str, ...]:
-    """The names of these metrics, in the registry's order."""
+    """The names of these metrics, in the registry's order.
+
+    Parameters
+    ----------
+    metrics : sequence of Metric, optional
+        The metrics; every one by default.
+
+    Returns
+    -------
+    tuple of str
+        Their names.
+    """
     return tuple(m.name for m in metrics)
 
 
 def metric(name: str) -> Metric:
     """The metric of this name.
+
+    Parameters
+    ----------
+    name : str
+        A metric's name (not an alias).
+
+    Returns
+    -------
+    Metric
+        The registry's entry.
 
     Raises
     ------
@@ -234,8 +279,10 @@ def metric(name: str) -> Metric:
 
 
 def canonical(quantity: str, metric: str) -> str:
-    """A metric's name as the registry has it: an alias of the pseudo-quantity "energy" (`ALIASES`)
-    is replaced by the name it stands for; any other name is returned as it is.
+    """A metric's name as the registry has it.
+
+    An alias of the pseudo-quantity "energy" (`ALIASES`) is replaced by the name it stands for;
+    any other name is returned as it is.
 
     Parameters
     ----------
@@ -247,18 +294,42 @@ def canonical(quantity: str, metric: str) -> str:
     Returns
     -------
     str
+        The metric's name in the registry.
     """
     return ALIASES.get(metric, metric) if quantity == ENERGY_QUANTITY else metric
 
 
 def series_metrics(kind: str, static: bool) -> tuple[Metric, ...]:
-    """The series metrics that apply to a column of this kind (`quantities.kind`)."""
+    """The series metrics that apply to a column of this kind (`quantities.kind`).
+
+    Parameters
+    ----------
+    kind : str
+        The column's kind.
+    static : bool
+        A static analysis rather than a dynamic one.
+
+    Returns
+    -------
+    tuple of Metric
+        In the registry's order.
+    """
     return tuple(m for m in SERIES_METRICS if m.applies(kind, static))
 
 
 def known_metrics(quantity: str) -> tuple[str, ...]:
-    """The metric names an acceptance key may give for this quantity: the balance metrics for
-    the pseudo-quantity "energy", the series metrics for a column."""
+    """The metric names an acceptance key may give for this quantity.
+
+    Parameters
+    ----------
+    quantity : str
+        The acceptance key's quantity: the pseudo-quantity "energy", or a column.
+
+    Returns
+    -------
+    tuple of str
+        The balance metrics' names for "energy", the series metrics' for a column (aliases not included).
+    """
     return names(BALANCE_METRICS if quantity == ENERGY_QUANTITY else SERIES_METRICS)
 
 
@@ -272,7 +343,13 @@ def _cell(text: str) -> str:
 
 
 def markdown_table() -> str:
-    """The table of every metric (docs/commands.md): name, where it applies, unit, meaning."""
+    """The table of every metric (docs/commands.md): name, where it applies, unit, meaning.
+
+    Returns
+    -------
+    str
+        A Markdown table, a row per metric in the registry's order.
+    """
     rows = ["| metric | applies to | unit | meaning |", "|---|---|---|---|"]
     for m in METRICS:
         where = _WHERE[m.kinds] + ("" if "static" in m.analyses else ", dynamic analyses")
