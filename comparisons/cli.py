@@ -207,15 +207,48 @@ def _report(args) -> int:
 
 
 def model_name(text: str) -> str:
-    """An installed model's name (argparse turns the refusal into exit 2 naming the option); the
-    installed packages' list is read only for a name outside the suite's own."""
+    """An installed model's name, for argparse, which turns the refusal into exit 2 naming the option.
+
+    The installed packages' list is read only for a name outside the suite's own.
+
+    Parameters
+    ----------
+    text : str
+        The argument as typed.
+
+    Returns
+    -------
+    str
+        ``text``.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When no installed model has that name; the message lists the installed ones.
+    """
     if not registry.is_model(text):
         raise argparse.ArgumentTypeError(f"unknown model {text!r}; installed: {', '.join(registry.names())}")
     return text
 
 
 def positive_seconds(text: str) -> float:
-    """A duration in s: finite and > 0 (argparse turns the refusal into exit 2 naming the option)."""
+    """A duration in s: finite and > 0 (argparse turns the refusal into exit 2 naming the option).
+
+    Parameters
+    ----------
+    text : str
+        The argument as typed.
+
+    Returns
+    -------
+    float
+        The duration (s).
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When it is not a number, or not in (0, ``MAX_SECONDS``].
+    """
     try:
         value = float(text)
     except ValueError:
@@ -226,7 +259,23 @@ def positive_seconds(text: str) -> float:
 
 
 def estimate_limit(text: str) -> float:
-    """A wall-time limit in s: finite and > 0."""
+    """A wall-time limit in s: finite and > 0.
+
+    Parameters
+    ----------
+    text : str
+        The argument as typed.
+
+    Returns
+    -------
+    float
+        The limit (s).
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When it is not a finite number > 0.
+    """
     try:
         value = float(text)
     except ValueError:
@@ -245,7 +294,23 @@ def _estimate_options(p: argparse.ArgumentParser, force: bool = True):
 
 
 def at_least_one(text: str) -> int:
-    """A count: a whole number >= 1."""
+    """A count: a whole number >= 1.
+
+    Parameters
+    ----------
+    text : str
+        The argument as typed.
+
+    Returns
+    -------
+    int
+        The count.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When it is not a whole number, or below 1.
+    """
     try:
         value = int(text)
     except ValueError:
@@ -408,6 +473,14 @@ def _scenes(args) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
+    """The ``beamval`` command line: its subcommands, their arguments and help.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        With the subcommands run, export, bench, compare, report, study, regress, bless, import,
+        models and scenes, each calling its handler (``args.func``).
+    """
     p = argparse.ArgumentParser(prog="beamval", description="Cross-validation of elasto-plastic beam models.")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a model on one or more scene files and write HDF5 results")
@@ -517,7 +590,22 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run the command ``argv`` (default: the process's own arguments, ``beamval``'s) and return its exit code."""
+    """Run the command ``argv`` (default: the process's own arguments, ``beamval``'s) and return its exit code.
+
+    A refusal is printed to stderr as "beamval: <the error>", never as a traceback.
+
+    Parameters
+    ----------
+    argv : list of str or None, optional
+        The arguments after ``beamval``; None for the process's own.
+
+    Returns
+    -------
+    int
+        The command's own code; 1 when a result was computed but could not be written; 2 for a
+        bad scene, result file, folder or model name (and argparse's usage errors, which exit);
+        128 + the signal's number when stopped by SIGINT or SIGTERM.
+    """
     args = parser().parse_args(argv)
     try:
         return args.func(args)
