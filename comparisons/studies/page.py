@@ -32,20 +32,53 @@ PALETTE = ("tab:red", "black", "tab:blue", "tab:green", "tab:purple", "tab:brown
 
 
 def colour(model: str) -> str:
-    """A model's colour on the charts, by its place among the installed models."""
+    """A model's colour on the charts, by its place among the installed models.
+
+    Parameters
+    ----------
+    model : str
+        The model's name.
+
+    Returns
+    -------
+    str
+        A matplotlib colour of ``PALETTE``; grey for a model not installed.
+    """
     names = registry.names()
     return PALETTE[names.index(model) % len(PALETTE)] if model in names else "tab:gray"
 
 
 def models_in(study: Study) -> list[str]:
-    """The models the study ran points of, in the registry's order."""
+    """The models the study ran points of, in the registry's order.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    list of str
+        Installed models first, in the registry's order, then any others, sorted.
+    """
     present = {r["model"] for r in study.rows}
     return [m for m in registry.names() if m in present] + sorted(present - set(registry.names()))
 MAIN = ("w_mid", "M_mid", "eps_p_bot", "theta")
 
 
 def main_quantities(study: Study) -> list[str]:
-    """The quantities the charts show: midspan deflection, moment, plastic strain and angle of each beam."""
+    """The quantities the charts show: midspan deflection, moment, plastic strain and angle of each beam.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    list of str
+        The study's quantities of those kinds (``MAIN``), in its order.
+    """
     return [q for q in study.quantities if q.rpartition("_")[0] in MAIN]
 
 
@@ -57,8 +90,23 @@ def _png(fig) -> bytes:
 
 
 def cost_chart(study: Study, quantity: str) -> bytes:
-    """Error against wall time on one quantity: every model's points, each model's Pareto front
-    with its points named, the targets, and the reference's own error (its floor), within the axes."""
+    """Error against wall time on one quantity, every model's points and each model's Pareto front.
+
+    The front's points are named; the targets and the reference's own error (its floor) are
+    drawn within the axes.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    quantity : str
+        The compared column.
+
+    Returns
+    -------
+    bytes
+        The chart as PNG.
+    """
     col = f"{quantity}.{PARETO_METRIC}"
     fig, ax = plt.subplots(figsize=(7.0, 3.2), layout="constrained")
     shown = []
@@ -91,7 +139,18 @@ def cost_chart(study: Study, quantity: str) -> bytes:
 
 
 def point_name(row: dict) -> str:
-    """A point's label without its model ("transverse_modes = 6"), as the charts name it."""
+    """A point's label without its model ("transverse_modes = 6"), as the charts name it.
+
+    Parameters
+    ----------
+    row : dict
+        The point's row.
+
+    Returns
+    -------
+    str
+        The label after "<model>: ", or the whole label where it has no model.
+    """
     return row["label"].partition(": ")[2] or row["label"]
 
 
@@ -105,8 +164,24 @@ def _fit_log_axis(ax, values) -> None:
 
 
 def factor_chart(study: Study, option: str, quantities) -> bytes | None:
-    """Error against one swept modal option, over the points that differ from the scene only in it;
-    each quantity's floor (the reference's own error) as a dotted line of its colour, within the axes."""
+    """Error against one swept modal option, over the points that differ from the scene only in it.
+
+    Each quantity's floor (the reference's own error) is a dotted line of its colour, within the axes.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    option : str
+        The option; a grid is placed by its cell count n1 x n2.
+    quantities : sequence of str
+        The compared columns drawn.
+
+    Returns
+    -------
+    bytes or None
+        The chart as PNG; None where fewer than two such points ran.
+    """
     rows = [r for r in study.rows if r["model"] == JUDGED and option in r
             and sum(k in r for k in SWEPT_OPTIONS) == 1]
     if len(rows) < 2:
@@ -139,6 +214,19 @@ SWEPT_OPTIONS = tuple(dict.fromkeys(k for m in registry.names() for k in registr
 
 
 def cheapest_table(study: Study) -> str:
+    """The cheapest configuration of each model reaching each target on each main quantity.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    str
+        An HTML table: per quantity and model, the point and its wall time per target, "none",
+        or "reference not converged" where the reference does not resolve the quantity.
+    """
     rows = []
     for q in main_quantities(study):
         for model in models_in(study):
@@ -152,9 +240,22 @@ def cheapest_table(study: Study) -> str:
 
 
 def convergence_table(study: Study) -> str:
-    """The FE levels (points that refine elements and step together): each level's change from the
-    previous one, and the observed order of convergence from two successive changes,
-    p = log2(|x_k - x_(k-1)| / |x_(k+1) - x_k|), which needs no reference."""
+    """The FE levels' convergence: each level's change from the previous one, and the observed order.
+
+    The levels are the points that refine elements and step together; the order comes from two
+    successive changes, p = log2(|x_k - x_(k-1)| / |x_(k+1) - x_k|), which needs no reference.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    str
+        HTML: a table of the changes and orders, or a paragraph where the study holds fewer than
+        three FE levels.
+    """
     fem = sorted((p for p in study.paths if isinstance(p, Point) and p.model == REFERENCE and "dt" in p.options),
                  key=lambda p: -p.options["dt"])
     if len(fem) < 3:
@@ -180,6 +281,20 @@ def convergence_table(study: Study) -> str:
 
 
 def findings(study: Study) -> list[str]:
+    """The study's answers in words: per main quantity, the cheapest modal configuration within the tightest target.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    list of str
+        Per quantity, the cheapest modal point within the tightest target it reaches and how the
+        FE reference compares there, or that the reference does not resolve it, or that no point
+        comes within the loosest target; then each failed point.
+    """
     out = []
     for q in main_quantities(study):
         name = label(q, len(study.scene.beams))[0]
@@ -206,7 +321,20 @@ def findings(study: Study) -> list[str]:
 
 
 def figure_6(study: Study, results: dict) -> str:
-    """The paper's figure 6: the midspan deflection with 1 and with 3 transverse modes, and the reference."""
+    """The paper's figure 6: the midspan deflection with 1 and with 3 transverse modes, and the reference.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    results : dict
+        The results of 1 and 3 transverse modes, keyed 1 and 3, and the reference's, keyed "reference".
+
+    Returns
+    -------
+    str
+        The figure's HTML; empty where one of the three is missing.
+    """
     if not all(k in results for k in (1, 3, "reference")):
         return ""
     fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
@@ -228,6 +356,20 @@ def _span(row: dict) -> str:
 
 
 def page(study: Study, figure6_results: dict | None = None) -> str:
+    """``study.html``: findings, the reference's floor, the cheapest configurations, the charts and every point.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    figure6_results : dict or None, optional
+        The results for the paper's figure 6 (``figure_6``); None to leave it out.
+
+    Returns
+    -------
+    str
+        The page's HTML, whole.
+    """
     s = study.scene
     parts = [f"<h1>What accuracy costs: {html.esc(s.title)}</h1>",
              f"<p>{len(study.rows)} configurations against the FE reference "

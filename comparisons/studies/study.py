@@ -39,6 +39,27 @@ STUDY = folders.Kind("study", "study", "--out")
 
 @dataclass
 class Study:
+    """A study's points judged against one reference, with what each cost: the rows of study.csv.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene every point runs.
+    reference : Point or None
+        The reference's configuration; None where a reference result file was given.
+    rows : list of dict
+        One per point, the columns of study.csv (``columns``).
+    quantities : list of str
+        The compared columns.
+    floor : dict, optional
+        Quantity -> the reference's own rms_rel error, against one refinement beyond it.
+    reference_wall_s : float, optional
+        The reference's wall time (s).
+    failures : list of str, optional
+        The points whose runs failed, with why.
+    paths : dict, optional
+        Point -> its result file; "reference" -> the reference's.
+    """
     scene: Scene
     reference: Point | None                 # None: a reference result file was given
     rows: list[dict]                        # one per point, the columns of study.csv
@@ -50,11 +71,29 @@ class Study:
 
     @property
     def unresolved(self) -> list[str]:
+        """The quantities the reference does not resolve: its floor above ``UNRESOLVED_FLOOR``."""
         return [q for q in self.quantities if self.floor.get(q, 0.0) > UNRESOLVED_FLOOR]
 
     def cheapest(self, quantity: str, metric: str, limit: float, model: str | None = None) -> dict | None:
-        """The cheapest point whose error on quantity.metric is at most limit (none on a quantity the
-        reference does not resolve)."""
+        """The cheapest point whose error on quantity.metric is at most limit.
+
+        Parameters
+        ----------
+        quantity : str
+            The compared column.
+        metric : str
+            One of ``METRICS``.
+        limit : float
+            The largest error allowed.
+        model : str or None, optional
+            Only this model's points; any model's when None.
+
+        Returns
+        -------
+        dict or None
+            The row of least wall time that meets the limit; None where none does, and on a
+            quantity the reference does not resolve (``unresolved``).
+        """
         if quantity in self.unresolved:
             return None
         ok = [r for r in self.rows if (model is None or r["model"] == model)
@@ -63,12 +102,41 @@ class Study:
 
 
 def finite(x) -> bool:
+    """Whether a table's value is a finite float (None, a string or nan are not).
+
+    Parameters
+    ----------
+    x : object
+        The value.
+
+    Returns
+    -------
+    bool
+        True for a finite float.
+    """
     return x is not None and isinstance(x, float) and math.isfinite(x)
 
 
 def resolution(name: str, refinements: int = 0) -> Point:
-    """The reference model's point at a named resolution, refined ``refinements`` times (its
-    adapter's ``reference_overrides``)."""
+    """The reference model's point at a named resolution, refined ``refinements`` times.
+
+    Parameters
+    ----------
+    name : str
+        The resolution's name, as the reference's adapter knows it (``reference_overrides``).
+    refinements : int, optional
+        How many times to refine it (twice the elements, half the step, each).
+
+    Returns
+    -------
+    Point
+        The reference model with those overrides.
+
+    Raises
+    ------
+    SceneError
+        Naming ``--reference-resolution``, when the adapter does not know the name.
+    """
     model = registry.DEFAULT_REFERENCE
     try:
         overrides = registry.get(model).reference_overrides(name, refinements)
@@ -80,9 +148,11 @@ def resolution(name: str, refinements: int = 0) -> Point:
 def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, reference_resolution="reference",
               jobs: int = 2, store: Store | None = Store(), progress: bool = True, scheduler: str | None = None,
               max_estimate: float | None = None, force: bool = False) -> Study:
-    """Run what the store lacks (local processes, or the Dask scheduler at ``scheduler``), then judge
-    every point against the reference: the reference file given (an FE result of this scene), or
-    the FE reference at ``reference_resolution``.
+    """Run what the store lacks, then judge every point against the reference.
+
+    The runs go to local processes, or to the Dask scheduler at ``scheduler``; the reference is
+    the reference file given (an FE result of this scene), or the FE reference at
+    ``reference_resolution``.
 
     Every modal point's row holds its estimated wall time (``estimated_wall_s``, modal_model.cost)
     beside the measured one (``wall_s``): the estimate its run made before it started, kept in its
@@ -90,7 +160,50 @@ def run_study(scene: Scene, points: list[Point], out_dir, reference_file=None, r
     refused (runs.run.EstimateTooLong) before anything runs, unless ``force``.
 
     ``out_dir`` and the store must each be empty, new or beamval's own (runs/folders.py): a folder
-    holding anything else is refused (folders.FolderError) before anything is computed."""
+    holding anything else is refused (folders.FolderError) before anything is computed.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    points : list of Point
+        The configurations (``design``).
+    out_dir : path-like
+        The study's folder.
+    reference_file : path-like or None, optional
+        A result of this scene to judge against; None to run the reference model.
+    reference_resolution : str, optional
+        The reference's named resolution, when it is run.
+    jobs : int, optional
+        Local worker processes.
+    store : Store or None, optional
+        The result store; None computes every point into a store of the study's own (runs/).
+    progress : bool, optional
+        Show progress bars.
+    scheduler : str or None, optional
+        A Dask scheduler's address, to run there instead of locally.
+    max_estimate : float or None, optional
+        The largest estimated wall time (s) of a modal point still to run; None for no limit.
+    force : bool, optional
+        Run points estimated above ``max_estimate`` anyway.
+
+    Returns
+    -------
+    Study
+        Every point's row that ran, judged over the span where it and the reference are valid,
+        the reference's floor and the Pareto marks.
+
+    Raises
+    ------
+    FolderError
+        When ``out_dir`` or the store's folder is another's.
+    EstimateTooLong
+        When a point's estimate is above ``max_estimate`` (without ``force``).
+    ResultError
+        When the reference file does not match the scene, or the reference's run failed.
+    SceneError
+        When the reference resolution is not known.
+    """
     out = folders.check(out_dir, STUDY)
     if store is not None:
         store.check()
@@ -177,8 +290,16 @@ def _estimated_wall(scene: Scene, p: Point, res) -> float | None:
 
 
 def mark_pareto(study: Study):
-    """pareto.<quantity>: no other point is both cheaper and at least as accurate on it (rms_rel);
-    pareto: on any quantity."""
+    """Mark each row's Pareto front membership, in place.
+
+    ``pareto.<quantity>``: no other point is both cheaper and at least as accurate on it
+    (``PARETO_METRIC``); ``pareto``: on any quantity.
+
+    Parameters
+    ----------
+    study : Study
+        The study whose rows get the marks.
+    """
     for q in study.quantities:
         col = f"{q}.{PARETO_METRIC}"
         for r in study.rows:
@@ -191,6 +312,19 @@ def mark_pareto(study: Study):
 
 
 def columns(study: Study) -> list[str]:
+    """The columns of study.csv, in its order.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    list of str
+        model, the swept options (sorted), label, status, judged_until, the measured and estimated
+        wall times, the counts, every quantity.metric, then pareto and each pareto.quantity.
+    """
     swept = sorted({k for r in study.rows for k in r} - {"model", "label", "status", "judged_until", "wall_s",
                                                         "estimated_wall_s", "steps", "rhs_evaluations",
                                                         "newton_iterations", "pareto"}
@@ -202,6 +336,20 @@ def columns(study: Study) -> list[str]:
 
 
 def write_csv(study: Study, path) -> Path:
+    """Write study.csv: a row per point, booleans as true / false, tuples in brackets, None as empty.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    path : path-like
+        The file; its folder is made if missing.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     cols = columns(study)
@@ -224,7 +372,18 @@ def _cell(v):
 
 
 def read_csv(path) -> list[dict]:
-    """study.csv back as rows of numbers, booleans and strings."""
+    """Read study.csv back as rows of numbers, booleans and strings.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+
+    Returns
+    -------
+    list of dict
+        A row per point: each cell an int, float, bool, str, or None where empty.
+    """
     def value(text):
         if text == "":
             return None
