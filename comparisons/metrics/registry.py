@@ -121,7 +121,8 @@ class Metric:
     def model(self) -> str | None:
         """The key of the balance it reads in a comparison's ``energy``; None for a series metric.
 
-        The keys of ``energy`` (`compare.Comparison`) name the judged slot and the reference's after the default pair (``ENERGY_SLOTS``).
+        The keys of ``energy`` (`compare.Comparison`) name the judged slot and the reference's
+        after the default pair (``ENERGY_SLOTS``).
         """
         return ENERGY_SLOTS[self.role] if self.role else None
 
