@@ -206,7 +206,8 @@ def test_compare_says_over_which_span_it_judged_and_what_lies_beyond(tmp_path, c
     assert main(["compare", str(scene.path), "--modal-result", str(judged), "--fem-result", str(reference)]) == 0
     out = capsys.readouterr().out
     assert "metrics taken over t from 0 to 0.5 s only, where the modal model left its validity" in out
-    assert "Beyond validity (t > 0.5 s to 1 s), not judged: the modal model's" in out
+    assert "Beyond validity (t > 0.5 s to 1 s), not judged: the modal model: " in out
+    assert "not judged: the FE reference (itself still valid there): " in out
     assert "e+20" not in out.split("Beyond validity")[0].split("metrics taken")[1]     # the table is the valid part's
 
 

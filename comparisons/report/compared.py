@@ -106,13 +106,15 @@ def beyond_validity(c: ComparedResults) -> list[str]:
         if b is None:
             out.append(f"Beyond validity ({var} > {c.valid_until:.4g}{unit}): the {title} computed nothing further.")
             continue
+        own = r.violation is not None and float(r.violation["t"]) <= c.valid_until
+        title += "" if own else " (itself still valid there)"
         text = f"Beyond validity ({var} > {b['from']:.4g}{unit} to {b['to']:.4g}{unit}), not judged: "
         if b["column"] is None:
-            text += f"the {title}'s series are not finite."
+            text += f"the {title}: its series are not finite."
         else:
             growth = ("grows from zero" if not np.isfinite(b["ratio"]) else f"reaches {b['ratio']:.3g} times its "
                       f"largest |value| up to there")
-            text += f"the {title}'s {b['column']} {growth} (|{b['column']}| up to {b['peak']:.3g})"
+            text += f"the {title}: {b['column']} {growth} (|{b['column']}| up to {b['peak']:.3g})"
             text += (f"; its series are not finite from {var} = {b['nonfinite_from']:.4g}{unit}."
                      if b["nonfinite_from"] is not None else ".")
         out.append(text)

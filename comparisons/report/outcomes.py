@@ -58,13 +58,15 @@ def stated_flag(run) -> float | None:
     return float(v["t"]) if v is not None and v.get("quantity") else None
 
 
-def observed(judged, reference) -> tuple[str, str]:
+def observed(judged, reference, static: bool = False) -> tuple[str, str]:
     """What two runs of one scene did.
 
     Parameters
     ----------
     judged, reference
         The runs, with ``status``, ``t``, ``violation`` and, where known, ``model``.
+    static : bool, optional
+        Whether their t is a static analysis's step fraction rather than a time.
 
     Returns
     -------
@@ -73,6 +75,7 @@ def observed(judged, reference) -> tuple[str, str]:
     words : str
         The same for a reader: who was flagged when, or who stopped unflagged.
     """
+    unit = " (step fraction)" if static else " s"
     names = [getattr(r, "model", None) or m for r, m in zip((judged, reference), registry.compared_pair())]
     runs = list(zip(names, (judged, reference)))
     for name, r in runs:
@@ -81,7 +84,8 @@ def observed(judged, reference) -> tuple[str, str]:
             reached = float(r.t[-1]) if len(r.t) else 0.0
             if flag is None or flag > reached:
                 return "stopped unflagged", f"{registry.title(name)} stopped ({r.status}) without leaving its validity first"
-    flagged = [f"{registry.title(name)} flagged at {invalid_from(r):.4g}" for name, r in runs if invalid_from(r) is not None]
+    flagged = [f"{registry.title(name)} flagged at {invalid_from(r):.4g}{unit}" for name, r in runs
+               if invalid_from(r) is not None]
     if flagged:
         return "flagged", "; ".join(flagged)
     return "valid", "both ran to the end, valid"
@@ -106,7 +110,7 @@ def outcome_of(scene, comparison, problem: str = "") -> Outcome:
     expected = getattr(scene, "expect", None)
     if comparison is None:
         return Outcome("failed", False, expected, f"no comparison: {problem}")
-    seen, words = observed(comparison.judged, comparison.reference)
+    seen, words = observed(comparison.judged, comparison.reference, scene.analysis.static)
     met = comparison.passed
     why = words + ("" if met else f"; {len(comparison.failures)} bound(s) not met up to the first flag"
                    if comparison.valid_until is not None else f"; {len(comparison.failures)} bound(s) not met")

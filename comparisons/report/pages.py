@@ -49,17 +49,17 @@ def scene_html(page: ScenePage, data: Path) -> str:
         return html.page(s.title, "\n".join(parts))
     c = page.comparison
     parts.append(_status(c))
+    if s.expect:
+        o = outcome_of(s, c)
+        parts.append(f'<p class="{"pass" if o.as_expected else "fail"}">Declared outcome: {html.esc(s.expect)} '
+                     f'({html.esc(EXPECTATIONS[s.expect])}); {"as expected" if o.as_expected else "unexpected"}: '
+                     f"{html.esc(o.why)}.</p>")
     parts.append("<h2>Findings</h2>" + "".join(f'<p class="finding">{html.esc(f)}</p>' for f in findings(c)))
     beyond = beyond_validity(c)
     if beyond:
         parts.append("<h2>Beyond validity</h2><p>What follows the first validity flag is outside what that model "
                      "represents: no metric, finding or bound reads it, and the figures shade it.</p>"
                      + "".join(f'<p class="warn">{html.esc(b)}</p>' for b in beyond))
-    if s.expect:
-        o = outcome_of(s, c)
-        parts.append(f'<p class="{"pass" if o.as_expected else "fail"}">Declared outcome: {html.esc(s.expect)} '
-                     f'({html.esc(EXPECTATIONS[s.expect])}); {"as expected" if o.as_expected else "unexpected"}: '
-                     f"{html.esc(o.why)}.</p>")
     parts.append("<h2>Acceptance</h2>" + _acceptance_html(c))
     parts.append("<h2>Metrics (modal model against the FE reference)</h2>" + _metrics_html(c))
     if page.beside:
