@@ -18,22 +18,60 @@ PAIRS = (("paper_single_elastic", "paper_single_epp"), ("paper_double_elastic", 
 
 
 def run_of(comparison, model: str):
-    """The result of ``model`` in a comparison: the judged one or its reference."""
+    """The result of ``model`` in a comparison: the judged one or its reference.
+
+    Parameters
+    ----------
+    comparison : ComparedResults
+        A comparison, with ``judged`` and ``reference`` results.
+    model : str
+        The judged model's name (``JUDGED``), or any other for the reference.
+
+    Returns
+    -------
+    Result
+        The judged result for ``JUDGED``, the reference otherwise.
+    """
     return comparison.judged if model == JUDGED else comparison.reference
 
 
 def judged_run(comparison, model: str):
-    """The part of ``model``'s run that a claim may read: t and series up to the comparison's
-    ``valid_until`` (all of it where both runs stayed valid)."""
+    """The part of ``model``'s run that a claim may read: t and series up to the comparison's ``valid_until``.
+
+    Parameters
+    ----------
+    comparison : ComparedResults
+        A comparison.
+    model : str
+        The judged model's name (``JUDGED``), or any other for the reference.
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``t`` and ``series`` up to ``valid_until``; all of the run where both runs stayed valid.
+    """
     t, series = valid_part(run_of(comparison, model), getattr(comparison, "valid_until", None))
     return SimpleNamespace(t=t, series=series)
 
 
 def paper_claims(pages: list) -> list[dict]:
     """Each claim of MODEL.md section 1, evaluated on each model; rows of the index's claims table.
-    ``pages``: the report's ScenePages that hold a comparison. A claim that a rigid body can make
-    (the angular acceleration's fast changes) is evaluated on the results beside the pair too,
-    under their names; the others concern deformation and plasticity, which a rigid body has not."""
+
+    A claim that a rigid body can make (the angular acceleration's fast changes) is evaluated on
+    the results beside the pair too, under their names; the others concern deformation and
+    plasticity, which a rigid body has not. A claim is evaluated only where the report holds the
+    scenes it needs (an elastic scene and its elasto-plastic twin, ``PAIRS``).
+
+    Parameters
+    ----------
+    pages : list of ScenePage
+        The report's scene pages that hold a comparison.
+
+    Returns
+    -------
+    list of dict
+        Per claim: "claim" (its text) and, per model's name, (holds, the figures it was judged on).
+    """
     found = {p.scene.name: p.comparison for p in pages}
     beside = {p.scene.name: {n: c for n, c in (p.beside or {}).items() if not isinstance(c, str)} for p in pages}
     claims = []
@@ -97,8 +135,25 @@ def paper_claims(pages: list) -> list[dict]:
 
 
 def growth_near(t, x, instants, window: float):
-    """Per instant, the share of the total variation of x (its plastic strain history) that
-    happens within ``window`` of it; None for a fibre that never yields."""
+    """Per instant, the share of the total variation of x that happens within ``window`` of it.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The times (s).
+    x : array_like
+        A fibre's plastic strain history at those times.
+    instants : sequence of float
+        The instants (s).
+    window : float
+        The half width of the window about each (s).
+
+    Returns
+    -------
+    list of float or None
+        Per instant, the share in [0, 1] (by the midpoints of the sample intervals); None for a
+        fibre that never yields.
+    """
     dx = np.abs(np.diff(np.asarray(x, float)))
     total = dx.sum()
     if total == 0:
