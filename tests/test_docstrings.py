@@ -48,7 +48,21 @@ PUBLIC = ["fem_reference", "rigid_model",
           "comparisons.runs.baselines", "comparisons.runs.feasibility", "comparisons.runs.files",
           "comparisons.runs.folders", "comparisons.runs.imported", "comparisons.runs.parallel",
           "comparisons.runs.results", "comparisons.runs.run", "comparisons.runs.snapshots",
-          "comparisons.scenes.catalogue", "comparisons.scenes.histories"]
+          "comparisons.scenes.catalogue", "comparisons.scenes.histories",
+          # elasticity, equations, floating_frame, full_kinematics, joints, linalg, loads, plasticity and
+          # stiffening hold compiled kernels only: nothing public to judge
+          *(f"modal_model.{m}" for m in ("bases", "cost", "entry", "integrators", "invariants", "modes",
+                                         "options", "outputs", "pacing", "records", "statics", "step_control",
+                                         "system", "tableaux", "validity")),
+          "comparisons.cli", "comparisons.quantities",
+          "comparisons.metrics.compare", "comparisons.metrics.registry",
+          "comparisons.models.modal_bench",
+          "comparisons.report.claims",
+          "comparisons.runs.provenance",
+          "comparisons.scenes.checks", "comparisons.scenes.parse", "comparisons.scenes.reader",
+          "comparisons.scenes.schema", "comparisons.scenes.sections",
+          *(f"comparisons.studies.{m}" for m in ("answer", "design", "distributed", "outputs", "page", "store",
+                                                 "study"))]
 
 # The checks a docstring must pass, and why. The others numpydoc offers are style or editorial
 # choices left to the writer: an extended summary, See Also and its entries' punctuation, Examples
