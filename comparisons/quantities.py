@@ -34,7 +34,7 @@ def kind(column: str) -> str:
     -------
     str
         "oscillating" (``OSCILLATING_PREFIXES``), "plastic" (``PLASTIC_PREFIXES``), "energy"
-        (``ENERGIES`` or any E_ column) or "other" (tip positions, the load factor).
+        (``ENERGIES`` or any ``E_`` column) or "other" (tip positions, the load factor).
     """
     if column.startswith(OSCILLATING_PREFIXES):
         return "oscillating"
