@@ -79,7 +79,7 @@ def test_the_hard_cases_table_says_whether_each_case_behaved_as_it_declares():
     c = pages[0].comparison
     assert c.valid_until == FLAG and c.passed
     assert compare_results(pages[0].scene, constructed_run(leak_from=FLAG), constructed_run(model="fem")).failures
-    assert c.energy["modal"].relative < 1e-12                 # round-off, up to the flag
+    assert c.energy["judged"].relative < 1e-12                 # round-off, up to the flag
     table = hard_cases_html(pages)
     rows = table.split("<tr")[2:]                             # after the header
     assert len(rows) == 5
@@ -113,7 +113,7 @@ def test_a_looping_pendulum_tracks_its_angle_through_several_turns():
         assert theta.max() - theta.min() > 3 * 2 * np.pi
     c = compare_results(scene, modal, fem)
     assert c.row("theta_1")["max_rel"] < 0.01
-    assert c.energy["modal"].relative <= scene.acceptance["energy.judged_rel_residual"]
+    assert c.energy["judged"].relative <= scene.acceptance["energy.judged_rel_residual"]
 
 
 @pytest.mark.slow          # in benchmarks/run_slow.sh, to keep the default test run in its budget
@@ -122,7 +122,7 @@ def test_a_five_beam_chain_runs_valid_and_the_models_agree_on_the_inner_beams():
     assert all(r.status == "ok" and r.validity == "valid" for r in (modal, fem))
     c = compare_results(scene, modal, fem)
     assert c.row("theta_1")["max_rel"] < 0.02 and c.row("theta_2")["max_rel"] < 0.05
-    assert c.energy["modal"].relative <= scene.acceptance["energy.judged_rel_residual"]
+    assert c.energy["judged"].relative <= scene.acceptance["energy.judged_rel_residual"]
 
 
 def test_a_beam_yields_at_its_root_under_a_prescribed_spin_up():

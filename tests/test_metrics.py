@@ -286,7 +286,7 @@ def test_rows_have_stable_keys_and_thresholds_flag_exactly_the_failures():
 def test_the_registry_names_each_metric_once():
     assert len(set(registry.names())) == len(registry.METRICS)
     assert all(m.header and m.unit and m.doc for m in registry.METRICS)
-    assert {m.model for m in registry.BALANCE_METRICS} == {"modal", "fem"}
+    assert {m.role for m in registry.BALANCE_METRICS} == {registry.JUDGED, registry.REFERENCE}
 
 
 @pytest.mark.parametrize("static", [False, True])

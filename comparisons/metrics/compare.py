@@ -37,12 +37,15 @@ class Comparison:
     grid : str
         How the two time grids were made one.
     energy : dict of str to EnergyBalance
-        "modal" and "fem" -> that run's energy balance; empty for a static analysis.
+        Each run's energy balance by its role, ``registry.JUDGED`` and ``registry.REFERENCE``;
+        empty for a static analysis.
     fast_changes : dict of str to list of float
-        "modal" and "fem" -> the times (s) the outer beam's angular acceleration changes
-        fastest; empty for a single beam or a static analysis.
+        By role, the times (s) the outer beam's angular acceleration changes fastest; empty for
+        a single beam or a static analysis.
     failures : list of dict
         The acceptance limits not met (`thresholds.check_thresholds`).
+    names : dict of str to str
+        By role, the name of what ran it (a model's, or an imported result's), for the labels.
     """
     scene: object
     columns: list[str]
@@ -51,6 +54,8 @@ class Comparison:
     energy: dict
     fast_changes: dict = field(default_factory=dict)
     failures: list[dict] = field(default_factory=list)
+    names: dict = field(default_factory=lambda: {registry.JUDGED: registry.JUDGED,
+                                                 registry.REFERENCE: registry.REFERENCE})
 
     @property
     def passed(self) -> bool:
@@ -143,44 +148,48 @@ def vibration_floor_hz(scene) -> float:
     return 0.5 * min(f1)
 
 
-def compare_scene(scene, t_modal, modal: dict, t_fem, fem: dict) -> Comparison:
-    """The metrics of a model's run against the reference's, on one scene.
+def compare_scene(scene, t_judged, judged: dict, t_reference, reference: dict,
+                  names: tuple[str, str] | None = None) -> Comparison:
+    """The metrics of a run against the reference's, on one scene.
 
     Parameters
     ----------
     scene : comparisons.scenes.reader.Scene
         The scene both runs simulate: its beams, probes, analysis and acceptance limits.
-    t_modal : array_like
+    t_judged : array_like
         The judged run's times (s), or load-step fractions in a static analysis.
-    modal : dict of str to array_like
-        The judged run's series (the modal model's, or in a study any point's).
-    t_fem : array_like
+    judged : dict of str to array_like
+        The judged run's series (a model's, an imported result's, or in a study any point's).
+    t_reference : array_like
         The reference's times.
-    fem : dict of str to array_like
+    reference : dict of str to array_like
         The reference's series.
+    names : (str, str), optional
+        What made the judged run and the reference, for the labels; their roles if not given.
 
     Returns
     -------
     Comparison
         The metric rows, energy balances, fast-change times and the acceptance limits not met.
     """
-    columns = compared_columns(scene, modal, fem)
+    columns = compared_columns(scene, judged, reference)
     static = scene.analysis.static
-    rows = compare_series(t_fem, fem, t_modal, modal, columns, min_frequency_hz=vibration_floor_hz(scene),
-                          curves=static)
-    grid = on_common_grid(t_fem, t_fem, t_modal, t_modal)[3]
-    runs = (("modal", t_modal, modal), ("fem", t_fem, fem))
+    rows = compare_series(t_reference, reference, t_judged, judged, columns,
+                          min_frequency_hz=vibration_floor_hz(scene), curves=static)
+    grid = on_common_grid(t_reference, t_reference, t_judged, t_judged)[3]
+    runs = ((registry.JUDGED, t_judged, judged), (registry.REFERENCE, t_reference, reference))
     # without E_numerical: the FE's closes its balance by definition, so leaving it out shows the
     # generalised-alpha dissipation; the modal model's is zero. A static path has no energy balance.
-    energy = {} if static else {name: energy_balance_residual(t, series, include_numerical=False)
-                                for name, t, series in runs}
+    energy = {} if static else {role: energy_balance_residual(t, series, include_numerical=False)
+                                for role, t, series in runs}
     fast = {}
     if len(scene.beams) > 1 and not static:
-        for name, t, series in runs:
-            fast[name] = list(fastest_change_times(t, outer_angular_acceleration(t, series), count=FAST_CHANGES,
+        for role, t, series in runs:
+            fast[role] = list(fastest_change_times(t, outer_angular_acceleration(t, series), count=FAST_CHANGES,
                                                    min_separation=0.1))
     failures = check_thresholds(rows + energy_rows(energy), dict(scene.acceptance))
-    return Comparison(scene, columns, rows, grid, energy, fast, failures)
+    labels = dict(zip((registry.JUDGED, registry.REFERENCE), names or (registry.JUDGED, registry.REFERENCE)))
+    return Comparison(scene, columns, rows, grid, energy, fast, failures, labels)
 
 
 def energy_rows(energy: dict) -> list[dict]:
@@ -189,17 +198,17 @@ def energy_rows(energy: dict) -> list[dict]:
     Parameters
     ----------
     energy : dict of str to EnergyBalance
-        A comparison's balances, by model.
+        A comparison's balances, by role (`Comparison.energy`).
 
     Returns
     -------
     list of dict
-        One row: "quantity" and every balance metric of the registry whose model is in `energy`.
+        One row: "quantity" and every balance metric of the registry whose role is in `energy`.
     """
     row = {"quantity": ENERGY_QUANTITY}
     for m in registry.BALANCE_METRICS:
-        if m.model in energy:
-            row[m.name] = m.function(energy[m.model])
+        if m.role in energy:
+            row[m.name] = m.function(energy[m.role])
     return [row]
 
 
@@ -226,8 +235,8 @@ def format_table(cmp: Comparison) -> str:
             v = r.get(m)
             cells.append(f"{'-':>16s}" if v is None else f"{v:16.4g}")
         lines.append(f"{r['quantity']:14s}" + "".join(cells))
-    for name, e in cmp.energy.items():
-        lines.append(f"energy balance, {name}: max |E_total - E_total(0)| = {e.residual:.3g} J "
+    for role, e in cmp.energy.items():
+        lines.append(f"energy balance, {cmp.names[role]}: max |E_total - E_total(0)| = {e.residual:.3g} J "
                      f"({e.relative:.3g} of the energy exchanged)")
     return "\n".join(lines)
 

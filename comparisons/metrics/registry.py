@@ -117,15 +117,6 @@ class Metric:
     in_study: bool = False
     role: str | None = None
 
-    @property
-    def model(self) -> str | None:
-        """The key of the balance it reads in a comparison's ``energy``; None for a series metric.
-
-        The keys of ``energy`` (`compare.Comparison`) name the judged slot and the reference's
-        after the default pair (``ENERGY_SLOTS``).
-        """
-        return ENERGY_SLOTS[self.role] if self.role else None
-
     def applies(self, kind: str, static: bool) -> bool:
         """Whether it applies to a column of this kind in a static (or dynamic) analysis.
 
@@ -209,10 +200,9 @@ SERIES_METRICS = (
            "s", "growth_time_model − growth_time_ref", on_page=False),
 )
 
-# whose balance a balance metric reads, by role; a comparison's ``energy`` keys the two by the
-# default pair's names whatever the models compared (compare.compare_scene)
+# whose balance a balance metric reads: a comparison keys its balances by these roles
+# (compare.Comparison.energy), whatever made the two runs
 JUDGED, REFERENCE = "judged", "reference"
-ENERGY_SLOTS = {JUDGED: "modal", REFERENCE: "fem"}
 
 BALANCE_METRICS = (
     Metric("judged_abs_residual", _balance("residual"), BALANCE, DYNAMIC, "judged energy residual (J)", "J",

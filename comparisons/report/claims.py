@@ -9,6 +9,7 @@ import numpy as np
 from ..metrics import compare
 from ..metrics.errors import time_mean
 from ..metrics.oscillation import amplitude_decay_ratio, dominant_frequency
+from ..metrics.registry import JUDGED as JUDGED_ROLE, REFERENCE as REFERENCE_ROLE
 from ..metrics.spans import valid_part
 from ..registry import compared_pair
 
@@ -112,8 +113,9 @@ def paper_claims(pages: list) -> list[dict]:
             claims.append({"claim": f"paper_double_epp: inner midspan plastic strain ({fibre} fibre) exceeds "
                                     f"the outer beam's", **per})
         per = {}
-        runs = [(m, c.fast_changes.get(m, [])) for m in (JUDGED, REFERENCE)]
-        runs += [(name, other.fast_changes.get(JUDGED, [])) for name, other in beside["paper_double_epp"].items()]
+        runs = [(JUDGED, c.fast_changes.get(JUDGED_ROLE, [])), (REFERENCE, c.fast_changes.get(REFERENCE_ROLE, []))]
+        runs += [(name, other.fast_changes.get(JUDGED_ROLE, []))
+                 for name, other in beside["paper_double_epp"].items()]
         for m, times in runs:
             ts = sorted(times)
             near = all(min(abs(t - p) for t in ts) < 0.05 for p in compare.PAPER_FAST_CHANGE_TIMES) if ts else False

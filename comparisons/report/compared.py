@@ -49,7 +49,8 @@ def compare_results(scene: Scene, judged: Result, reference: Result) -> Compared
     ComparedResults
     """
     until = valid_until(judged, reference)
-    cmp = compare_scene(scene, *valid_part(judged, until), *valid_part(reference, until))
+    cmp = compare_scene(scene, *valid_part(judged, until), *valid_part(reference, until),
+                        names=(judged.model, reference.model))
     return ComparedResults(**{f.name: getattr(cmp, f.name) for f in fields(cmp)}, judged=judged, reference=reference,
                            valid_until=until)
 

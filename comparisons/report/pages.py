@@ -11,6 +11,7 @@ from .. import html_pages as html
 from .. import registry as registry_of_models
 from ..chart_style import label
 from ..metrics import compare, registry
+from ..metrics.registry import JUDGED as JUDGED_ROLE
 from ..metrics.grids import on_common_grid
 from ..quantities import split_acceptance_key
 from ..scenes.reader import Scene
@@ -122,13 +123,13 @@ def findings(c: ComparedResults) -> list[str]:
             text += (f" Peak plastic strain at {r['peak_time_ref']:.3f} s (FE) vs {r['peak_time_model']:.3f} s "
                      f"(modal).")
         out.append(text)
-    for name, e in c.energy.items():
-        out.append(f"Energy balance of the {model_title(name)}: residual {e.residual:.2g} J, "
+    for role, e in c.energy.items():
+        out.append(f"Energy balance of the {model_title(c.names[role])}: residual {e.residual:.2g} J, "
                    f"{e.relative:.2g} of the energy exchanged.")
     if c.fast_changes:
         out.append("The outer beam's angular acceleration changes fastest at "
                    + "; ".join(f"{', '.join(f'{t:.3f}' for t in ts)} s ({model_title(m)})"
-                               for m, ts in c.fast_changes.items())
+                               for m, ts in ((c.names[role], ts) for role, ts in c.fast_changes.items()))
                    + f"; the paper names {', '.join(map(str, compare.PAPER_FAST_CHANGE_TIMES))} s.")
     return out
 
@@ -421,7 +422,7 @@ def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy
                     key=lambda r: r["max_rel"], default=None)
         verdict = ("no thresholds" if not p.scene.acceptance
                    else "thresholds met" if c.passed else f"{len(c.failures)} thresholds exceeded")
-        energy = c.energy[JUDGED].relative if JUDGED in c.energy else None
+        energy = c.energy[JUDGED_ROLE].relative if JUDGED_ROLE in c.energy else None
         span = "the whole run" if c.valid_until is None else f"up to {c.valid_until:.4g} (a validity flag)"
         rows.append([f'{p.scene.title}', verdict, span, worst["quantity"] if worst else None,
                      worst["max_rel"] if worst else None, energy, html.link(p.file, p.file)])
