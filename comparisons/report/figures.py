@@ -70,7 +70,7 @@ def elastic_and_plastic(entries, title: str, unit: str, invalid_from: float | No
     """The paper's comparison: an elastic and an elasto-plastic run of one system, both models;
     after ``invalid_from`` (a run of either left its validity) shaded, the axis fitted to before.
 
-    entries: (label, t, x, model, plastic) with model "fem" or "modal"."""
+    entries: (label, t, x, model, plastic); the reference's runs (``model`` its name) drawn solid."""
     fig, ax = _axes(2.8)
     colours = {False: "tab:blue", True: "tab:orange"}
     for name, t, x, model, plastic in entries:
