@@ -229,9 +229,10 @@ def too_few_columns(n1: int, modes: int, what: str = "transverse modes") -> str:
     the aliased direction and the run diverges (the elasto-plastic pendulum: step collapse within
     ms for n1 = n, a valid run for n1 = n + 1; tests/test_option_corners.py).
     """
+    count = "transverse_modes" if what == "transverse modes" else "their number"
     return (f"[{n1}, n2]: {n1} cell columns cannot carry {modes} {what}' plastic curvature (the "
             f"column midpoints alias the products of the highest modes and a yielding section turns "
-            f"unstable); give n1 > {'transverse_modes' if what == 'transverse modes' else 'their number'} ({modes + 1} or more; about 8 per mode resolve a "
+            f"unstable); give n1 > {count} ({modes + 1} or more; about 8 per mode resolve a "
             f"plastic zone), or fewer {what}")
 
 
