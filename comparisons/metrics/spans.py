@@ -15,7 +15,7 @@ def invalid_from(run) -> float | None:
 
     Parameters
     ----------
-    run
+    run : Result or RunOutput
         A run with a ``violation`` (None, or a dict with its ``t``).
 
     Returns
@@ -49,7 +49,7 @@ def valid_part(run, until: float | None) -> tuple[np.ndarray, dict]:
 
     Parameters
     ----------
-    run
+    run : Result or RunOutput
         A run with ``t`` and ``series``.
     until : float or None
         The end of the judged span (`valid_until`); None for the whole run.
@@ -73,7 +73,7 @@ def beyond(run, until: float | None, columns) -> dict | None:
 
     Parameters
     ----------
-    run
+    run : Result or RunOutput
         A run with t and series.
     until : float or None
         The end of the judged span.
