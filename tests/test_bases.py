@@ -167,7 +167,8 @@ def test_energy_balance_holds_with_both_options_on(duration):
     energy exchanged over 0.2 s with the paper's basis and 5e-12 with the augmented one (held to 1e-10). The
     paper's first-order model is not exactly conservative (its C and D terms are the kinematics' first
     order): 4.5e-5 there with either basis over 0.2 s (1.8e-8 and 1.4e-8 over 0.02 s); the augmented one is
-    held to at most 1.1 times the paper basis's, and to 1e-5. The default run takes the first 0.02 s."""
+    held to at most 1.1 times the paper basis's, and to 1e-4 (the 1e-5 class of the paper basis's 4.5e-5).
+    The default run takes the first 0.02 s."""
     scene = load_scene("paper_double_elastic")
     short = replace(scene, duration=duration)
     residual = {}
@@ -182,7 +183,7 @@ def test_energy_balance_holds_with_both_options_on(duration):
             residual[stiffening, enriched] = energy_balance_residual(res.t, res.series).relative
     assert residual["full", True] < 1e-10 and residual["full", False] < 1e-10
     assert residual["first-order", True] <= 1.1 * residual["first-order", False]
-    assert residual["first-order", True] < 1e-5
+    assert residual["first-order", True] < 1e-4
 
 
 def test_local_functions_at_their_bound_run_valid_and_a_grid_off_their_knots_is_refused():
