@@ -240,7 +240,7 @@ ACCURACY_BASIS = ({"local_functions": 4, "grid": [32, 10]}, {"local_functions": 
 
 def _basis_label(row: dict) -> str:
     grid = row.get("grid")
-    return f"{row['local_functions']} local functions" + (f", grid {grid}" if grid else "")
+    return f"{row['local_functions']} local functions" + (f", grid {list(grid)}" if grid else "")
 
 
 def _problem(outcomes: dict) -> str:
