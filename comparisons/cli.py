@@ -332,13 +332,15 @@ def _study(args) -> int:
     elif len(args.what) == 1:
         preset, scene_arg = None, args.what[0]
     else:
-        print("beamval study: give SCENE, or a preset and SCENE: modes SCENE | fem SCENE", file=sys.stderr)
+        print(f"beamval study: give SCENE, or a preset and SCENE: {' | '.join(f'{p} SCENE' for p in presets)}",
+              file=sys.stderr)
         return 2
     scene = load_scene(scene_arg)
     target = answer.parse_target(args.target) if args.target else None
     points = (design.preset_points(preset, scene) if preset else []) + design.sweep_points(scene, args.sweep)
     if not points:
-        print("beamval study: nothing to run: give --sweep KEY=V1,V2,... or a preset (modes, fem)", file=sys.stderr)
+        print(f"beamval study: nothing to run: give --sweep KEY=V1,V2,... or a preset ({', '.join(presets)})",
+              file=sys.stderr)
         return 2
     out = Path(args.out or Path("results") / f"study-{scene.name}")
     store = None if args.no_store else Store(args.store)
@@ -450,6 +452,8 @@ def _models(args) -> int:
     for name in names:
         model = registry.get(name)
         print(f"{name}: {model.title} -- {model.description}")
+        for preset, (doc, _) in model.study_presets().items():
+            print(f"    study preset {preset}: {doc}")
         if args.options:
             table = model.options()
             width = max(map(len, table), default=0)
@@ -537,10 +541,11 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("--force", action="store_true", help="build pages from results that do not match their scene, "
                                                           "with warnings")
     rp.set_defaults(func=_report)
-    st = sub.add_parser("study", help="what accuracy costs: sweep options (or a preset: modes, fem), judge every "
+    st = sub.add_parser("study", help="what accuracy costs: sweep options (or a model's preset), judge every "
                                       "point against the FE reference, write study.csv and study.html")
     st.add_argument("what", nargs="+", metavar="[PRESET] SCENE", help="a scene file or bundled name, after an "
-                                                                      "optional preset: modes | fem")
+                                                                      "optional preset (beamval models lists "
+                                                                      "each model's)")
     st.add_argument("--sweep", action="append", default=[], metavar="KEY=V1,V2,...",
                     help="a scene option path and TOML values, e.g. modal.grid=[20,10],[40,20]; several form "
                          "their product")
