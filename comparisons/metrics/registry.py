@@ -93,7 +93,8 @@ class Metric:
     analyses : tuple of str
         The analyses it applies to, "dynamic" and/or "static".
     header : str
-        The head of its column in the report's metric table.
+        The head of its column in the report's metric table; ``{judged}`` and ``{reference}`` in it
+        stand for the names of what made the two runs (`compare.Comparison.names`).
     unit : str
         Its unit; "as the quantity" for the compared column's own unit, "-" for a ratio.
     doc : str
@@ -168,33 +169,33 @@ SERIES_METRICS = (
            "time-weighted (trapezoid) RMS of model − reference"),
     Metric("rms_rel", lambda p: relative_to_peak(p.values["rms_abs"], p.ref), EVERY_COLUMN, BOTH, "RMS / peak", "-",
            "rms_abs over the reference's peak |value| (nan when that peak is 0)", in_terminal=True, in_study=True),
-    Metric("mean_ref", lambda p: time_mean(p.t, p.ref), EVERY_COLUMN, BOTH, "mean FE", "as the quantity",
+    Metric("mean_ref", lambda p: time_mean(p.t, p.ref), EVERY_COLUMN, BOTH, "mean {reference}", "as the quantity",
            "the reference's time mean (trapezoid)", in_terminal=True),
-    Metric("mean_model", lambda p: time_mean(p.t, p.model), EVERY_COLUMN, BOTH, "mean modal", "as the quantity",
+    Metric("mean_model", lambda p: time_mean(p.t, p.model), EVERY_COLUMN, BOTH, "mean {judged}", "as the quantity",
            "the model's time mean (trapezoid)", in_terminal=True),
     Metric("mean_error", lambda p: p.values["mean_model"] - p.values["mean_ref"], EVERY_COLUMN, BOTH, "mean err",
            "as the quantity", "mean_model − mean_ref (the paper's \"mean deflection grows\")"),
-    Metric("decay_ref", lambda p: amplitude_decay_ratio(p.t, p.ref), OSCILLATING, DYNAMIC, "decay FE", "-",
+    Metric("decay_ref", lambda p: amplitude_decay_ratio(p.t, p.ref), OSCILLATING, DYNAMIC, "decay {reference}", "-",
            "the reference's vibration amplitude in the last quarter of the run over the first "
            "(√2 × Hann-weighted RMS about a linear fit)", in_terminal=True),
-    Metric("decay_model", lambda p: amplitude_decay_ratio(p.t, p.model), OSCILLATING, DYNAMIC, "decay modal", "-",
+    Metric("decay_model", lambda p: amplitude_decay_ratio(p.t, p.model), OSCILLATING, DYNAMIC, "decay {judged}", "-",
            "the model's amplitude in the last quarter over the first", in_terminal=True),
-    Metric("freq_ref_hz", _frequency("ref"), OSCILLATING, DYNAMIC, "f FE (Hz)", "Hz",
+    Metric("freq_ref_hz", _frequency("ref"), OSCILLATING, DYNAMIC, "f {reference} (Hz)", "Hz",
            "the reference's dominant frequency above half the lowest first bending frequency of the scene's "
            "beams, or 3 / span (Hann window, padded FFT, parabolic peak)", in_terminal=True),
-    Metric("freq_model_hz", _frequency("model"), OSCILLATING, DYNAMIC, "f modal (Hz)", "Hz",
+    Metric("freq_model_hz", _frequency("model"), OSCILLATING, DYNAMIC, "f {judged} (Hz)", "Hz",
            "the model's dominant frequency, alike", in_terminal=True),
     Metric("freq_diff_hz", _minus("freq_model_hz", "freq_ref_hz"), OSCILLATING, DYNAMIC, "Δf (Hz)", "Hz",
            "freq_model_hz − freq_ref_hz"),
-    Metric("peak_time_ref", lambda p: peak_time(p.t, p.ref), PLASTIC, DYNAMIC, "peak t FE", "s",
+    Metric("peak_time_ref", lambda p: peak_time(p.t, p.ref), PLASTIC, DYNAMIC, "peak t {reference}", "s",
            "the time of the reference's largest |value|"),
-    Metric("peak_time_model", lambda p: peak_time(p.t, p.model), PLASTIC, DYNAMIC, "peak t modal", "s",
+    Metric("peak_time_model", lambda p: peak_time(p.t, p.model), PLASTIC, DYNAMIC, "peak t {judged}", "s",
            "the time of the model's largest |value|"),
     Metric("peak_time_shift", _minus("peak_time_model", "peak_time_ref"), PLASTIC, DYNAMIC, "peak shift (s)", "s",
            "peak_time_model − peak_time_ref", in_terminal=True),
-    Metric("growth_time_ref", lambda p: fastest_growth_time(p.t, p.ref), PLASTIC, DYNAMIC, "growth t FE", "s",
+    Metric("growth_time_ref", lambda p: fastest_growth_time(p.t, p.ref), PLASTIC, DYNAMIC, "growth t {reference}", "s",
            "the time of the reference's fastest growth, max |d/dt|", on_page=False),
-    Metric("growth_time_model", lambda p: fastest_growth_time(p.t, p.model), PLASTIC, DYNAMIC, "growth t modal", "s",
+    Metric("growth_time_model", lambda p: fastest_growth_time(p.t, p.model), PLASTIC, DYNAMIC, "growth t {judged}", "s",
            "the time of the model's fastest growth", on_page=False),
     Metric("growth_time_shift", _minus("growth_time_model", "growth_time_ref"), PLASTIC, DYNAMIC, "growth shift (s)",
            "s", "growth_time_model − growth_time_ref", on_page=False),

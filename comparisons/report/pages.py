@@ -11,7 +11,7 @@ from .. import html_pages as html
 from .. import registry as registry_of_models
 from ..chart_style import label
 from ..metrics import compare, registry
-from ..metrics.registry import JUDGED as JUDGED_ROLE
+from ..metrics.registry import JUDGED as JUDGED_ROLE, REFERENCE as REFERENCE_ROLE
 from ..metrics.grids import on_common_grid
 from ..quantities import split_acceptance_key
 from ..scenes.reader import Scene
@@ -62,7 +62,8 @@ def scene_html(page: ScenePage, data: Path) -> str:
                      "represents: no metric, finding or bound reads it, and the figures shade it.</p>"
                      + "".join(f'<p class="warn">{html.esc(b)}</p>' for b in beyond))
     parts.append("<h2>Acceptance</h2>" + _acceptance_html(c))
-    parts.append("<h2>Metrics (modal model against the FE reference)</h2>" + _metrics_html(c))
+    parts.append(f"<h2>Metrics ({html.esc(_judged(c))} against the {html.esc(_reference(c))})</h2>"
+                 + _metrics_html(c))
     if page.beside:
         parts.append("<h2>Beside them: what flexibility changes</h2>" + _beside_html(page))
     if s.analysis.static:
@@ -100,8 +101,20 @@ def _pct(x) -> str:
     return f"{100 * x:.0f}%" if abs(x) >= 0.1 else f"{100 * x:.2g}%"
 
 
+def _judged(c: ComparedResults) -> str:
+    return model_title(c.names[JUDGED_ROLE])
+
+
+def _reference(c: ComparedResults) -> str:
+    return model_title(c.names[REFERENCE_ROLE])
+
+
+def _both(c: ComparedResults) -> str:
+    return f"{_judged(c)} and {_reference(c)}"
+
+
 def findings(c: ComparedResults) -> list[str]:
-    """Plain sentences: how far the modal model is from the reference, and where it is not close,
+    """Plain sentences: how far the judged run is from the reference, and where it is not close,
     over the span where both are valid (what follows is `compared.beyond_validity`'s)."""
     n = len(c.scene.beams)
     out = [f"Judged {judged_span(c)}."] if c.valid_until is not None else []
@@ -111,17 +124,18 @@ def findings(c: ComparedResults) -> list[str]:
             if r["max_abs"] == 0:
                 out.append(f"{name}: zero throughout in both models.")
             else:
-                out.append(f"{name}: the reference stays at zero; the modal model reaches {r['max_abs']:.3g}.")
+                out.append(f"{name}: the reference stays at zero; the {_judged(c)} reaches {r['max_abs']:.3g}.")
             continue
         verdict = ("agree closely" if r["max_rel"] <= 0.02 else "agree" if r["max_rel"] <= 0.1
                    else "disagree noticeably" if r["max_rel"] <= 0.3 else "disagree")
         text = (f"{name}: the models {verdict}: largest difference {_pct(r['max_rel'])} of the reference's peak, "
                 f"RMS {_pct(r['rms_rel'])}.")
         if r.get("freq_ref_hz") and r.get("freq_model_hz"):
-            text += f" Dominant frequency {r['freq_ref_hz']:.4g} Hz (FE) vs {r['freq_model_hz']:.4g} Hz (modal)."
+            text += (f" Dominant frequency {r['freq_ref_hz']:.4g} Hz ({_reference(c)}) vs "
+                     f"{r['freq_model_hz']:.4g} Hz ({_judged(c)}).")
         if r.get("peak_time_shift") is not None:
-            text += (f" Peak plastic strain at {r['peak_time_ref']:.3f} s (FE) vs {r['peak_time_model']:.3f} s "
-                     f"(modal).")
+            text += (f" Peak plastic strain at {r['peak_time_ref']:.3f} s ({_reference(c)}) vs "
+                     f"{r['peak_time_model']:.3f} s ({_judged(c)}).")
         out.append(text)
     for role, e in c.energy.items():
         out.append(f"Energy balance of the {model_title(c.names[role])}: residual {e.residual:.2g} J, "
@@ -189,13 +203,14 @@ def _acceptance_html(c: ComparedResults) -> str:
 
 def _metrics_html(c: ComparedResults) -> str:
     rows = [[r["quantity"]] + [r.get(m.name) for m in registry.PAGE_METRICS] for r in c.rows]
-    note = ("<p>err = modal − FE on the common grid; peak = the FE series' largest |value|; means are time "
+    note = (f"<p>err = {html.esc(_judged(c))} − {html.esc(_reference(c))} on the common grid; peak = the "
+            "reference series' largest |value|; means are time "
             "means; decay = amplitude in the last quarter of the run over that in the first; f = dominant "
             "frequency.</p>")
     span = f"<p>Taken {html.esc(judged_span(c))}" + (
         "; what follows is outside what that model represents (Beyond validity, above), and the figures shade "
         "it.</p>" if c.valid_until is not None else ".</p>")
-    return span + html.table(["quantity"] + [m.header for m in registry.PAGE_METRICS], rows) + note
+    return span + html.table(["quantity"] + [m.header.format(**c.names) for m in registry.PAGE_METRICS], rows) + note
 
 
 def _load_paths(c: ComparedResults) -> str:
@@ -250,7 +265,7 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
         out.append(html.image(figures.overlay(c.reference.t, c.reference.series[col], c.judged.t, c.judged.series[col],
                                               title, unit, xlabel=axis, invalid_from=_invalid_from(c),
                                               beside=_beside_curves(page, col) if page else ()),
-                              f"{col}: modal and FE"))
+                              f"{col}: {_both(c)}"))
         t, x_ref, x_mod, _ = on_common_grid(c.reference.t, c.reference.series[col], c.judged.t, c.judged.series[col])
         valid = x_ref if c.valid_until is None else x_ref[t <= c.valid_until]     # the metrics' peak too
         peak = float(np.max(np.abs(valid))) if len(valid) else 0.0
@@ -264,7 +279,7 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
             c.reference.t, compare.outer_angular_acceleration(c.reference.t, c.reference.series), c.judged.t,
             compare.outer_angular_acceleration(c.judged.t, c.judged.series),
             title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES, invalid_from=_invalid_from(c)),
-            f"alpha_{n}: modal and FE", "vertical lines: t = 0.6 s and 0.91 s, named by the paper"))
+            f"alpha_{n}: {_both(c)}", "vertical lines: t = 0.6 s and 0.91 s, named by the paper"))
     return "".join(out)
 
 
@@ -279,8 +294,8 @@ def _energy_html(c: ComparedResults) -> str:
 
 
 def _pictures_html(c: ComparedResults, data: Path) -> str:
-    xdmf = data / f"{c.scene.name}.fem.mesh.xdmf"
-    link = (f'<p>The FE reference\'s deformed beams over the whole run, for ParaView: '
+    xdmf = data / f"{c.scene.name}.{c.reference.model}.mesh.xdmf"
+    link = (f'<p>The {html.esc(_reference(c))}\'s deformed beams over the whole run, for ParaView: '
             f'<a href="data/{xdmf.name}">data/{html.esc(xdmf.name)}</a> (with its .h5).</p>' if xdmf.exists() else "")
     try:
         from . import beam_pictures
@@ -318,7 +333,7 @@ def _runs_html(c: ComparedResults, outcomes: dict) -> str:
 # ---------------------------------------------------------------- index
 
 def index_findings(pages: list[ScenePage]) -> list[str]:
-    """Per scene, in words: the quantities on which the modal model is far from the reference."""
+    """Per scene, in words: the quantities on which the judged run is far from the reference."""
     out = []
     for p in pages:
         c = p.comparison
@@ -333,10 +348,10 @@ def index_findings(pages: list[ScenePage]) -> list[str]:
         if c.valid_until is not None:
             text += f"(judged {judged_span(c)}) "
         if far:
-            text += "the modal model departs from the reference on " + ", ".join(
+            text += f"the {_judged(c)} departs from the reference on " + ", ".join(
                 f"{label(r['quantity'], n)[0]} ({_pct(r['max_rel'])} of peak)" for r in far) + ". "
         else:
-            text += "the modal model stays within 10% of the reference's peak on every quantity. "
+            text += f"the {_judged(c)} stays within 10% of the reference's peak on every quantity. "
         if close:
             text += "Within 2%: " + ", ".join(label(r["quantity"], n)[0] for r in close) + "."
         out.append(text)
