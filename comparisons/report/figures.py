@@ -26,7 +26,10 @@ RIGHT_AXIS_MARGIN = 0.75
 def _axes(height: float, ncols: int = 1, right_axis: bool = False, sharey: bool = False):
     """A 7-inch-wide figure of ``ncols`` axes, with room for the labels (and a right axis's)."""
     width = 7.0
-    fig, axes = plt.subplots(1, ncols, figsize=(width, height), sharey=sharey)
+    # a title at a fixed height: placed automatically, every draw measures the axes' tick labels to
+    # clear a top axis, which no figure here has (an eighth of a page's drawing time)
+    with plt.rc_context({"axes.titley": 1.0}):
+        fig, axes = plt.subplots(1, ncols, figsize=(width, height), sharey=sharey)
     right = RIGHT_AXIS_MARGIN if right_axis else MARGINS["right"]
     fig.subplots_adjust(left=MARGINS["left"] / width, right=1 - right / width, bottom=MARGINS["bottom"] / height,
                         top=1 - MARGINS["top"] / height, wspace=0.12 if sharey else 0.3)
