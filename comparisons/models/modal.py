@@ -13,6 +13,18 @@ STATIC_COLUMNS = ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_load", LOAD_FA
 
 
 def modal_system(scene):
+    """The modal model's System of a scene: its beams, joints, loads, gravity and initial state.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+
+    Returns
+    -------
+    modal_model.System
+        The same system in the modal model's terms (``systems.system_of``).
+    """
     import modal_model as mm
     return system_of(scene, mm, lambda b: mm.Beam(b.length, b.width, b.height, b.youngs_modulus, b.density,
                                                   yield_stress=b.yield_stress, hardening_modulus=b.hardening_modulus),
@@ -20,6 +32,25 @@ def modal_system(scene):
 
 
 def modal_options(scene, **overrides):
+    """The modal model's options of a scene: its ``[modal]`` section with ``overrides`` over it.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    **overrides
+        Option values over the scene's own.
+
+    Returns
+    -------
+    modal_model.ModalOptions
+        The options, validated.
+
+    Raises
+    ------
+    modal_model.OptionError
+        When a value is not allowed, or the values are not allowed together.
+    """
     from modal_model.options import ModalOptions
     return ModalOptions(**{**scene.options_of("modal"), **overrides})
 
@@ -30,6 +61,13 @@ def _named():
 
 
 class ModalModel(Model):
+    """The modal model (``modal_model``) behind the model protocol, registered as "modal".
+
+    Its options are ``modal_model.options.SPECS``; a dynamic scene runs ``modal_model.simulate``,
+    a static one ``modal_model.statics.solve_static``. Its runs can be estimated beforehand
+    (``modal_model.cost``), and it offers the study presets "modes" and "basis".
+    """
+
     name = "modal"
     title = "modal model"
     description = "assumed-mode floating-frame model (MODEL.md section 2): modes, stiffening, fibre grid"
@@ -86,7 +124,22 @@ class ModalModel(Model):
                             modal_options(scene, **overrides), probes=scene.probes, snapshot_times=scene.picture_times)
 
     def cheaper(self, scene, current, overrides) -> list:
-        """Cheaper options for a dynamic scene's run, each estimated (modal_model.cost.cheaper_choices)."""
+        """Cheaper options for a dynamic scene's run, each estimated (modal_model.cost.cheaper_choices).
+
+        Parameters
+        ----------
+        scene : Scene
+            A dynamic scene.
+        current : modal_model.CostEstimate
+            The run's own estimate.
+        overrides : dict
+            Option values over the scene's own.
+
+        Returns
+        -------
+        list of modal_model.cost.Choice
+            The cheaper choices, cheapest first.
+        """
         from modal_model.cost import cheaper_choices
         return cheaper_choices(modal_system(scene), scene.duration, scene.output_interval,
                                modal_options(scene, **overrides), probes=scene.probes,
@@ -130,9 +183,23 @@ class ModalModel(Model):
         return modal_bench.table(rows), rows
 
     def baseline_step(self, scene, duration):
-        """Half the mean step the scene's own options take, made a whole fraction of the output
-        interval, so that stability and accuracy follow the scene; 0 for statics and for Radau,
-        whose Newton iterations the error tolerance steers."""
+        """Half the mean step the scene's own options take, made a whole fraction of the output interval.
+
+        Stability and accuracy then follow the scene. It is 0 for statics and for Radau, whose
+        Newton iterations the error tolerance steers.
+
+        Parameters
+        ----------
+        scene : Scene
+            The scene.
+        duration : float
+            The simulated time (s) of the short run that measures the mean step.
+
+        Returns
+        -------
+        float
+            The step (s), output_interval / k for a whole k; 0 where there is none.
+        """
         from dataclasses import replace
 
         import numpy as np
@@ -147,16 +214,42 @@ class ModalModel(Model):
         return short.output_interval / int(np.ceil(2.0 * short.output_interval / mean))
 
     def fixed_step_overrides(self, step):
-        """Every step accepted (rtol = atol = 1) at max_step: no error ratio near 1 then decides
-        whether a step is taken, so a change in the last bit stays a change in the last bits instead
-        of another step sequence (which moves an elasto-plastic run by 1e-4 of its peak)."""
+        """The options of fixed steps: every step accepted (rtol = atol = 1) at max_step.
+
+        No error ratio near 1 then decides whether a step is taken, so a change in the last bit
+        stays a change in the last bits instead of another step sequence (which moves an
+        elasto-plastic run by 1e-4 of its peak).
+
+        Parameters
+        ----------
+        step : float
+            The fixed step (s); 0 for none.
+
+        Returns
+        -------
+        dict
+            rtol, atol and max_step; empty for a step of 0.
+        """
         return {"rtol": 1.0, "atol": 1.0, "max_step": step} if step > 0 else {}
 
 
 def modes_design(scene) -> list[dict]:
-    """Transverse modes 1 to 10, axial modes 1 to 5, the grid from coarse to fine, every stiffening
-    level and axial treatment, two tolerances; one factor at a time, plus the modes against the
-    grid (the two that set the plastic strain); the scene's own options first."""
+    """The ``modes`` preset: a sparse design around the scene's own options, one factor at a time.
+
+    Transverse modes 1 to 10, axial modes 1 to 5, the grid from coarse to fine, every stiffening
+    level and axial treatment, two tolerances, plus the modes against the grid (the two that set
+    the plastic strain); the scene's own options first.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene (the design is the same for every scene).
+
+    Returns
+    -------
+    list of dict
+        Each point's option overrides; the first, empty, is the scene's own options.
+    """
     designs = [{}]
     designs += [{"transverse_modes": n} for n in (1, 2, 3, 4, 6, 8, 10)]
     designs += [{"axial_modes": n} for n in (1, 2, 5)]
