@@ -17,7 +17,7 @@ from ..metrics.spans import invalid_from
 class Outcome:
     """What a case did, beside what it declared.
 
-    Attributes
+    Parameters
     ----------
     observed : str
         "valid" (both runs ended ok and valid), "flagged" (a run left its validity, and every run
@@ -37,6 +37,7 @@ class Outcome:
 
     @property
     def as_expected(self) -> bool:
+        """Whether the case declares an outcome, did what it declares, and met every bound."""
         return self.expected is not None and self.observed == self.expected and self.bounds_met
 
 
@@ -45,7 +46,7 @@ def stated_flag(run) -> float | None:
 
     Parameters
     ----------
-    run
+    run : Result or RunOutput
         A run with a ``violation``.
 
     Returns
@@ -63,7 +64,7 @@ def observed(judged, reference, static: bool = False) -> tuple[str, str]:
 
     Parameters
     ----------
-    judged, reference
+    judged, reference : Result or RunOutput
         The runs, with ``status``, ``t``, ``violation`` and, where known, ``model``.
     static : bool, optional
         Whether their t is a static analysis's step fraction rather than a time.
@@ -106,6 +107,8 @@ def outcome_of(scene, comparison, problem: str = "") -> Outcome:
     Returns
     -------
     Outcome
+        What the case did ("failed" without a comparison), whether it met its bounds, what it
+        declares, and why in words.
     """
     expected = getattr(scene, "expect", None)
     if comparison is None:
