@@ -17,8 +17,25 @@ from ..scenes.reader import Scene
 class ComparedResults(Comparison):
     """A `Comparison` and the two results it was computed from.
 
-    Attributes
+    Parameters
     ----------
+    scene : Scene
+        The scene both runs simulate.
+    columns : list of str
+        The compared columns.
+    rows : list of dict
+        Their metrics over the judged span (`tables.compare_series`).
+    grid : str
+        How the two time grids were made one.
+    energy : dict of str to EnergyBalance
+        Each run's energy balance by its role, ``registry.JUDGED`` and ``registry.REFERENCE``;
+        empty for a static analysis.
+    fast_changes : dict of str to list of float, optional
+        By role, the times (s) the outer beam's angular acceleration changes fastest.
+    failures : list of dict, optional
+        The acceptance limits not met.
+    names : dict of str to str, optional
+        By role, the name of what ran it (a model's, or an imported result's).
     judged : Result
         The judged run's result.
     reference : Result
@@ -34,8 +51,9 @@ class ComparedResults(Comparison):
 
 
 def compare_results(scene: Scene, judged: Result, reference: Result) -> ComparedResults:
-    """`metrics.compare.compare_scene` of two results that the caller has read, over the span
-    where both are valid (`metrics.spans`).
+    """`metrics.compare.compare_scene` of two results the caller has read, over the span where both are valid.
+
+    The span is up to where the first of them left its validity (`metrics.spans`).
 
     Parameters
     ----------
@@ -47,6 +65,7 @@ def compare_results(scene: Scene, judged: Result, reference: Result) -> Compared
     Returns
     -------
     ComparedResults
+        The comparison of their valid parts, with both results and ``valid_until``.
     """
     until = valid_until(judged, reference)
     cmp = compare_scene(scene, *valid_part(judged, until), *valid_part(reference, until),
