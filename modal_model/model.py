@@ -21,13 +21,49 @@ PROBE_LAYERS = 200          # midpoint layers of a probe section: the elastic mo
 
 # the records as namedtuples of arrays, for Python; the kernels' context holds the same arrays
 Records = namedtuple("Records", ["data", "hist", "work", "sample_work"])
+Records.__doc__ = """The model's records as namedtuples of arrays, for Python.
+
+The kernels' context holds the same arrays.
+
+Parameters
+----------
+data : records.ModelData
+    The system, its beams and its loads.
+hist : records.History
+    The committed history.
+work : records.Work
+    The right-hand side's and commit's work record.
+sample_work : records.Work
+    The output samples' work record.
+"""
 
 LEVELS = {"none": stiffening.NONE, "first-order": stiffening.FIRST_ORDER, "full": stiffening.FULL}
 
 
 @dataclass
 class Layout:
-    """Where each beam's coordinates sit in the minimal-coordinate vector."""
+    """Where each beam's coordinates sit in the minimal-coordinate vector.
+
+    The integrated coordinates come first, beam by beam in the system's order (each free frame
+    angle, then its dynamic modal coordinates); the quasi-static axial ones follow them.
+
+    Parameters
+    ----------
+    n_dyn : int
+        The integrated coordinates; the state y holds them and their rates.
+    n_min : int
+        All minimal coordinates, the quasi-static axial ones included.
+    theta_index : numpy.ndarray
+        Shape (nb,), int: each beam's frame angle's coordinate, -1 for a clamped beam.
+    p_index : numpy.ndarray
+        Shape (nb, n), int: each modal coordinate's place among the coordinates.
+    n_axial : int
+        Axial modes per beam.
+    n_transverse : int
+        Transverse shapes per beam: the modes and the shapes added beside them.
+    n_added : int, optional
+        Of those, the added static-correction and local shapes.
+    """
     n_dyn: int
     n_min: int
     theta_index: np.ndarray
@@ -107,9 +143,37 @@ def _layout(system: System, opts: ModalOptions, order, extra=None) -> Layout:
 
 
 def build(system: System, opts: ModalOptions, probes=(0.5,)):
-    """The kernels' context (ModelData, History, the right-hand side's and the samples' Work, as the
-    kernels see them), the same records as namedtuples of arrays for Python, the Layout and each
-    beam's shape functions."""
+    """Every array the kernels read, made from a system and the options.
+
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads and gravity.
+    opts : ModalOptions
+        The model's options.
+    probes : tuple of float, optional
+        Probe points as fractions of the length, sorted.
+
+    Returns
+    -------
+    ctx : tuple
+        The kernels' context (``records.kernel_records``): ModelData, History, and the right-hand
+        side's and the samples' Work, as the kernels see them.
+    records : Records
+        The same records as namedtuples of arrays, for Python.
+    layout : Layout
+        Where each beam's coordinates sit.
+    shapes : list of invariants.ShapeFunctions
+        Each beam's shape functions.
+
+    Raises
+    ------
+    OptionError
+        When the plastic grid has too few cell columns for the transverse shapes
+        (``too_few_columns``) or puts local functions' knots inside cells (``columns_off_the_knots``).
+    ValueError
+        When a beam has no joint holding its first end, or hinges close a loop (``System.order``).
+    """
     nb = len(system.beams)
     order = system.order()
     extra = basis_of(system, opts)
@@ -228,6 +292,20 @@ def too_few_columns(n1: int, modes: int, what: str = "transverse modes") -> str:
     reach once n1 <= n. A yielded section's tangent stiffness then exceeds the elastic stiffness in
     the aliased direction and the run diverges (the elasto-plastic pendulum: step collapse within
     ms for n1 = n, a valid run for n1 = n + 1; tests/test_option_corners.py).
+
+    Parameters
+    ----------
+    n1 : int
+        The grid's cell columns.
+    modes : int
+        The transverse shapes per beam.
+    what : str, optional
+        What the message calls them: "transverse modes", or "transverse shapes" for an augmented basis.
+
+    Returns
+    -------
+    str
+        The refusal's message, naming the grid and what to give instead.
     """
     count = "transverse_modes" if what == "transverse modes" else "their number"
     return (f"[{n1}, n2]: {n1} cell columns cannot carry {modes} {what}' plastic curvature (the "
@@ -267,9 +345,26 @@ def columns_off_the_knots(n1: int, local: int) -> str:
 
 
 def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
-    """atol for every component of y = [dynamic coordinates, their rates] (see the velocity_atol option);
-    an augmented basis's coordinates take the frequencies of its reduced (K, M) eigenproblem
-    (``bases.coordinate_frequencies``)."""
+    """The absolute tolerance of every component of y = [dynamic coordinates, their rates].
+
+    Everything takes ``atol`` except, with ``velocity_atol = "mode-frequency"``, the modal rates,
+    which take ``atol`` times their coordinate's frequency on a fixed frame; an augmented basis's
+    coordinates take the frequencies of its reduced (K, M) eigenproblem (``bases.coordinate_frequencies``).
+
+    Parameters
+    ----------
+    opts : ModalOptions
+        ``atol`` and ``velocity_atol``.
+    data : records.ModelData
+        The model's records (each beam's K and modal mass).
+    lay : Layout
+        Where each beam's coordinates sit.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (2 n_dyn,): the tolerances (m, rad, m/s, rad/s).
+    """
     atol = np.full(2 * lay.n_dyn, opts.atol)
     if opts.velocity_atol == "mode-frequency":
         bd = data.beams
@@ -283,6 +378,20 @@ def absolute_tolerances(opts: ModalOptions, data, lay: Layout) -> np.ndarray:
 
 
 def initial_state(system: System, lay: Layout) -> np.ndarray:
+    """The state at t = 0: the free frames' initial angles and rates, every modal coordinate zero.
+
+    Parameters
+    ----------
+    system : System
+        Its ``initial_angles`` and ``initial_angular_velocities`` (empty: zeros).
+    lay : Layout
+        Where each beam's coordinates sit.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (2 n_dyn,): y = [dynamic coordinates, their rates]; a clamped beam's entries are not in it.
+    """
     y = np.zeros(2 * lay.n_dyn)
     nb = len(system.beams)
     angles = system.initial_angles or (0.0,) * nb
@@ -296,6 +405,21 @@ def initial_state(system: System, lay: Layout) -> np.ndarray:
 
 
 def column_names(n_beams: int, probes) -> list[str]:
+    """The results' columns of a sample's row, in the row's order.
+
+    Parameters
+    ----------
+    n_beams : int
+        The number of beams.
+    probes : sequence of float
+        Probe points as fractions of the length; 0.5 is named "mid", any other x "at_<x>".
+
+    Returns
+    -------
+    list of str
+        Per beam i (from 1): theta_i, omega_i, per probe w, M, eps_p_bot and eps_p_top, then
+        x_tip_i and y_tip_i; then ``outputs.ENERGY_COLUMNS``.
+    """
     names = []
     for i in range(1, n_beams + 1):
         names += [f"theta_{i}", f"omega_{i}"]
@@ -309,6 +433,34 @@ def column_names(n_beams: int, probes) -> list[str]:
 
 @dataclass
 class ModalResult:
+    """What a modal run (``simulate``) or static solve (``statics.solve_static``) gives.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Shape (n_samples,): the output times (s), or the step fractions of a static solve.
+    series : dict
+        Each column of ``column_names`` (with E_total and E_numerical, or load_factor for a
+        static solve) as an array of shape (n_samples,), in SI units (rad, rad/s, m, N m, J).
+    stats : dict
+        Wall time (s), steps, rejected steps, right-hand sides (or Newton iterations) and the
+        wall time per simulated second.
+    status : str, optional
+        "ok", or why and where the run stopped.
+    t_fail : float or None, optional
+        The time the run stopped at when it did not end well; None for a run that did.
+    metadata : dict, optional
+        The model, its options, probes, validity, coordinates and basis.
+    snapshots : dict or None, optional
+        At the ``snapshot_times``: t, each beam's stations x_ref (m), position (samples,
+        stations, 2) (m) and eps_p (samples, stations), the largest |eps_p| of the cell column
+        at each station; None when none were asked for.
+    validity : str, optional
+        "valid", or which stated limit was first exceeded and when (``validity.Violation.text``),
+        or why a failed run has no valid answer beyond its end.
+    violation : dict or None, optional
+        The same as data: t, quantity, value and limit; or t and reason for a failure; None when valid.
+    """
     t: np.ndarray
     series: dict
     stats: dict
@@ -321,11 +473,18 @@ class ModalResult:
 
     @property
     def ok(self) -> bool:
+        """Whether the run ended well (status "ok")."""
         return self.status == "ok"
 
 
 class SimulationFailed(RuntimeError):
-    """The run stopped early; ``result`` holds everything computed up to ``result.t_fail``."""
+    """The run stopped early; ``result`` holds everything computed up to ``result.t_fail``.
+
+    Parameters
+    ----------
+    result : ModalResult
+        The run's result, up to where it stopped.
+    """
 
     def __init__(self, result: ModalResult):
         super().__init__(f"modal run stopped at t = {result.t_fail:.6g} s: {result.status}")
@@ -383,21 +542,49 @@ def simulate(system: System, duration: float, output_interval: float, options: M
              snapshot_times=()) -> ModalResult:
     """Run the modal model; a pure function of its inputs.
 
-    ``progress(t, t_end)`` is called at ``chunks`` pauses of the run, evenly spaced in simulated
-    time, and between them at least every quarter second or so of wall time: the compiled calls
-    are sized by their measured cost per step (``pacing``), so that one comes back to Python
-    within about a quarter second however costly its steps. A ``progress`` that raises
-    StopIteration (scipy.optimize's convention for a callback that ends a minimisation) stops
-    the run there: the result holds the samples up to that t, with status "stopped at t = ... s
-    by the caller" and t_fail = t (raise_on_failure does not raise for it). Raised at the end of
-    the run, it changes nothing. Neither the pauses nor the reports change the steps taken.
-
     A run that fails (its step size collapses, its step count exceeds ``MAX_STEPS``, its
     right-hand side is not finite) has a validity that says so, "invalid from t = ... s: <the
     reason>", unless a stated limit was exceeded before, which its validity names instead.
 
-    ``snapshot_times``: instants at which the deformed centre lines and the plastic strain
-    along every beam are kept (``result.snapshots``) for pictures.
+    Parameters
+    ----------
+    system : System
+        The beams, joints, loads, gravity and initial state.
+    duration : float
+        Simulated time (s).
+    output_interval : float
+        Time between output samples (s); samples at 0, output_interval, ... up to ``duration``.
+    options : ModalOptions, optional
+        The model's options (``ModalOptions()`` if not given).
+    probes : tuple of float, optional
+        Probe points as fractions of the length; the midspan (0.5) is always one.
+    progress : callable or None, optional
+        ``progress(t, t_end)``, called at ``chunks`` pauses of the run, evenly spaced in simulated
+        time, and between them about every quarter second of wall time: the compiled calls are
+        sized by their measured cost per step (``pacing``). One that raises StopIteration
+        (scipy.optimize's convention for a callback that ends a minimisation) stops the run there:
+        the result holds the samples up to that t, with status "stopped at t = ... s by the
+        caller" and t_fail = t. Raised at the end of the run, it changes nothing. Neither the
+        pauses nor the reports change the steps taken.
+    chunks : int, optional
+        The progress pauses (none without ``progress``).
+    raise_on_failure : bool, optional
+        Raise SimulationFailed when the run fails or stops when invalid (not when the caller stops it).
+    snapshot_times : sequence of float, optional
+        Instants (s) at which the deformed centre lines and the plastic strain along every beam
+        are kept (``result.snapshots``) for pictures; the explicit driver lands on each.
+
+    Returns
+    -------
+    ModalResult
+        The samples up to where the run ended, its stats, status, validity and metadata.
+
+    Raises
+    ------
+    SimulationFailed
+        With ``raise_on_failure``, when the run did not end well; its ``result`` holds what was computed.
+    OptionError
+        When the options do not fit the system (``build``).
     """
     opts = options or ModalOptions()
     probes = tuple(sorted(set((0.5,) + tuple(probes))))

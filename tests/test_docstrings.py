@@ -62,7 +62,10 @@ PUBLIC = ["fem_reference", "rigid_model",
           "comparisons.scenes.checks", "comparisons.scenes.parse", "comparisons.scenes.reader",
           "comparisons.scenes.schema", "comparisons.scenes.sections",
           *(f"comparisons.studies.{m}" for m in ("answer", "design", "distributed", "outputs", "page", "store",
-                                                 "study"))]
+                                                 "study")),
+          "modal_model", "modal_model.model", "comparisons.metrics.thresholds",
+          *(f"comparisons.{m}" for m in ("metrics", "models", "report", "runs", "scenes", "studies")),
+          "comparisons.report.figures", "comparisons.report.pages", "comparisons.report.pipeline"]
 
 # The checks a docstring must pass, and why. The others numpydoc offers are style or editorial
 # choices left to the writer: an extended summary, See Also and its entries' punctuation, Examples

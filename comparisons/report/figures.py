@@ -45,9 +45,33 @@ def _png(fig) -> bytes:
 
 def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)",
             invalid_from: float | None = None, beside=()) -> bytes:
-    """Both models' series; ``marks`` are instants to draw as thin vertical lines (e.g. the paper's);
-    after ``invalid_from`` (a model left its validity) the axes are shaded; ``beside`` are
-    (label, t, x) of other results drawn thin (the rigid limit, imported results)."""
+    """Both models' series of one quantity on the same axes, with other results drawn thin beside them.
+
+    Parameters
+    ----------
+    t_fe, x_fe : array_like
+        The reference's times and series; x_fe None to leave it out.
+    t_modal, x_modal : array_like
+        The judged model's; x_modal None to leave it out.
+    title : str
+        The axes' title.
+    unit : str
+        The y-axis label (the quantity's unit).
+    marks : sequence of float, optional
+        Instants drawn as thin vertical lines (the paper's, say), those within the runs.
+    xlabel : str, optional
+        The x-axis label.
+    invalid_from : float or None, optional
+        Where a model left its validity (s); what follows is shaded and the y-axis fitted to
+        what comes before. None for no shading.
+    beside : sequence of tuple, optional
+        (label, t, x) of other results (the rigid limit, imported results).
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, ax = _axes(2.8)
     colours = ("tab:blue", "tab:green", "tab:purple", "tab:brown")
     for k, (name, t, x) in enumerate(beside):
@@ -70,10 +94,26 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
 
 
 def elastic_and_plastic(entries, title: str, unit: str, invalid_from: float | None = None) -> bytes:
-    """The paper's comparison: an elastic and an elasto-plastic run of one system, both models;
-    after ``invalid_from`` (a run of either left its validity) shaded, the axis fitted to before.
+    """The paper's comparison: an elastic and an elasto-plastic run of one system, both models.
 
-    entries: (label, t, x, model, plastic); the reference's runs (``model`` its name) drawn solid."""
+    Parameters
+    ----------
+    entries : sequence of tuple
+        (label, t, x, model, plastic): a curve, ``model`` the reference's name (drawn solid) or
+        the judged model's (dashed), ``plastic`` whether it is the elasto-plastic run (orange).
+    title : str
+        The axes' title.
+    unit : str
+        The y-axis label.
+    invalid_from : float or None, optional
+        Where a run of either left its validity (s); what follows is shaded and the y-axis fitted to
+        what comes before. None for no shading.
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, ax = _axes(2.8)
     colours = {False: "tab:blue", True: "tab:orange"}
     for name, t, x, model, plastic in entries:
@@ -99,8 +139,31 @@ def _scale_to_valid(ax, until: float, curves) -> None:
 
 def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str = "t (s)",
                 invalid_from: float | None = None) -> bytes:
-    """modal - FE on the common grid, with a right axis in percent of the reference's peak; after
-    ``invalid_from`` shaded, and the axis fitted to what comes before."""
+    """The discrepancy modal - FE on the common grid, with a right axis in percent of the reference's peak.
+
+    Parameters
+    ----------
+    t : array_like
+        The common grid.
+    difference : array_like
+        Judged minus reference on it.
+    title : str
+        The quantity, for the title "discrepancy: <title>".
+    unit : str
+        Its unit.
+    peak : float
+        The reference's peak |value|; no percent axis where it is 0.
+    xlabel : str, optional
+        The x-axis label.
+    invalid_from : float or None, optional
+        Where a model left its validity (s); what follows is shaded and the y-axis fitted to
+        what comes before. None for no shading.
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, ax = _axes(2.2, right_axis=True)
     ax.plot(t, difference, color="tab:purple", lw=0.9)
     if invalid_from is not None and len(t) and invalid_from < np.max(t):
@@ -116,10 +179,24 @@ def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str =
 
 
 def load_deflection(curves: dict, title: str, invalid_from: float | None = None) -> bytes:
-    """Load factor against a tip's displacement (x and y from the unloaded state), both models:
-    curves maps a model's name to (dx, dy, load factor, step fraction). The steps after
-    ``invalid_from`` (a step fraction where a model left its validity) are drawn faint, and the
-    axes fitted to the steps before."""
+    """Load factor against a tip's displacement (x and y from the unloaded state), both models side by side.
+
+    Parameters
+    ----------
+    curves : dict
+        A model's title ("FE reference", "modal model", ...) to (dx, dy, load factor, step
+        fraction), arrays over the steps (m, m, -, -).
+    title : str
+        The figure's title, for both axes.
+    invalid_from : float or None, optional
+        The step fraction where a model left its validity: the steps after it are drawn faint
+        and the axes fitted to the steps before. None for none.
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, axes = _axes(2.8, ncols=2, sharey=True)
     styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
     kept = {0: [], 1: [], "lam": []}
@@ -159,8 +236,21 @@ def _shade_beyond(ax, invalid_from: float | None, curves) -> None:
 
 
 def energy_balance(curves: dict, invalid_from: float | None = None) -> bytes:
-    """Each model's E_total(t) - E_total(0), the balance residual, on one axis; after
-    ``invalid_from`` shaded, the axis fitted to what comes before."""
+    """Each model's energy balance residual E_total(t) - E_total(0), on one axis.
+
+    Parameters
+    ----------
+    curves : dict
+        A model's title to (t, residual) arrays (s, J).
+    invalid_from : float or None, optional
+        Where a model left its validity (s); what follows is shaded and the y-axis fitted to
+        what comes before. None for no shading.
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, ax = _axes(2.4)
     styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
     for name, (t, r) in curves.items():
@@ -176,8 +266,25 @@ def energy_balance(curves: dict, invalid_from: float | None = None) -> bytes:
 
 
 def energies(t, series: dict, title: str, invalid_from: float | None = None) -> bytes:
-    """The energy terms of one model, to see where the energy goes; after ``invalid_from``
-    shaded, the axis fitted to what comes before."""
+    """The energy terms of one model, to see where the energy goes.
+
+    Parameters
+    ----------
+    t : array_like
+        The run's times (s).
+    series : dict
+        Its series; those of E_kin, E_grav, E_elastic, E_plastic and E_total it holds are drawn (J).
+    title : str
+        The axes' title.
+    invalid_from : float or None, optional
+        Where a model left its validity (s); what follows is shaded and the y-axis fitted to
+        what comes before. None for no shading.
+
+    Returns
+    -------
+    bytes
+        The figure as PNG (96 dpi).
+    """
     fig, ax = _axes(2.6)
     drawn = []
     for k in ("E_kin", "E_grav", "E_elastic", "E_plastic", "E_total"):

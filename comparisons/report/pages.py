@@ -29,7 +29,24 @@ model_title = registry_of_models.title
 
 @dataclass
 class ScenePage:
-    """What a scene's page shows: its comparison, or the problem that prevented one."""
+    """What a scene's page shows: its comparison, or the problem that prevented one.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene.
+    file : str
+        The page's file name, "<scene>.html".
+    comparison : ComparedResults or None
+        The compared pair's comparison; None where there is none.
+    outcomes : dict
+        Each model's run outcome (``runs.parallel.Outcome``) by name.
+    problem : str, optional
+        Why there is no comparison; empty where there is one.
+    beside : dict, optional
+        Each other result's name (the rigid limit, imported results) to its ComparedResults
+        against the same reference, or the reason there is none.
+    """
     scene: Scene
     file: str
     comparison: ComparedResults | None
@@ -41,6 +58,20 @@ class ScenePage:
 # ---------------------------------------------------------------- scene page
 
 def scene_html(page: ScenePage, data: Path) -> str:
+    """A scene's page: its comparison's findings, acceptance, metrics, figures, runs and scene file.
+
+    Parameters
+    ----------
+    page : ScenePage
+        What the page shows; without a comparison, the problem and the scene file only.
+    data : pathlib.Path
+        The report's data folder, where the FE reference's XDMF files are linked from.
+
+    Returns
+    -------
+    str
+        The page's HTML, whole.
+    """
     s = page.scene
     parts = [f"<h1>{html.esc(s.title)}</h1>", f'<p><a href="index.html">all scenes</a> · scene file '
              f"<code>{html.esc(s.path)}</code></p>"]
@@ -114,8 +145,21 @@ def _both(c: ComparedResults) -> str:
 
 
 def findings(c: ComparedResults) -> list[str]:
-    """Plain sentences: how far the judged run is from the reference, and where it is not close,
-    over the span where both are valid (what follows is `compared.beyond_validity`'s)."""
+    """Plain sentences: how far the judged run is from the reference, and where it is not close.
+
+    They speak of the span where both are valid (what follows is `compared.beyond_validity`'s).
+
+    Parameters
+    ----------
+    c : ComparedResults
+        The comparison.
+
+    Returns
+    -------
+    list of str
+        The judged span (where a run was flagged), a sentence per compared column, the energy
+        balances and the outer beam's fastest changes.
+    """
     n = len(c.scene.beams)
     out = [f"Judged {judged_span(c)}."] if c.valid_until is not None else []
     for r in c.rows:
@@ -333,7 +377,19 @@ def _runs_html(c: ComparedResults, outcomes: dict) -> str:
 # ---------------------------------------------------------------- index
 
 def index_findings(pages: list[ScenePage]) -> list[str]:
-    """Per scene, in words: the quantities on which the judged run is far from the reference."""
+    """Per scene, in words: the quantities on which the judged run is far from the reference.
+
+    Parameters
+    ----------
+    pages : list of ScenePage
+        The report's scene pages.
+
+    Returns
+    -------
+    list of str
+        One sentence per scene: those more than 10 % of the peak apart, those within 2 %, or why
+        there is no comparison.
+    """
     out = []
     for p in pages:
         c = p.comparison
@@ -378,9 +434,22 @@ def _pair_figures(pages: list[ScenePage]) -> str:
 
 
 def hard_cases_html(pages: list[ScenePage]) -> str:
-    """Each hard case: each model's status and validity, its residual bounds (the scene's energy
+    """The hard-cases table: each case's runs, residual bounds and outcome against the one it declares.
+
+    Each row holds each model's status and validity, its residual bounds (the scene's energy
     acceptance keys, judged up to the first validity flag) against what was measured, and its
-    outcome against the one it declares: "as expected" or, in red, "unexpected"."""
+    outcome against the one it declares: "as expected" or, in red, "unexpected".
+
+    Parameters
+    ----------
+    pages : list of ScenePage
+        The hard cases' pages.
+
+    Returns
+    -------
+    str
+        The table's HTML.
+    """
     rows, classes = [], []
     for p in pages:
         c = p.comparison
@@ -409,12 +478,41 @@ def hard_cases_html(pages: list[ScenePage]) -> str:
 
 
 def unexpected_hard_cases(pages: list[ScenePage]) -> list[str]:
-    """The titles of the hard cases whose outcome is not the one they declare."""
+    """The titles of the hard cases whose outcome is not the one they declare.
+
+    Parameters
+    ----------
+    pages : list of ScenePage
+        The report's scene pages; those of scenes in a folder named "hard" are the hard cases.
+
+    Returns
+    -------
+    list of str
+        Their titles, in the pages' order.
+    """
     return [p.scene.title for p in pages if Path(p.scene.path).parent.name == "hard"
             and not outcome_of(p.scene, p.comparison, p.problem).as_expected]
 
 
 def index_html(pages: list[ScenePage], claims: list[dict], wall: float, accuracy: str = "") -> str:
+    """The report's index: the hard cases, a table of every scene, where the models part, the paper's claims.
+
+    Parameters
+    ----------
+    pages : list of ScenePage
+        The report's scene pages.
+    claims : list of dict
+        The paper's claims evaluated (``claims.paper_claims``).
+    wall : float
+        The report's wall time (s).
+    accuracy : str, optional
+        The HTML of what accuracy costs (a study's chart); empty to leave that section out.
+
+    Returns
+    -------
+    str
+        The page's HTML, whole.
+    """
     parts = ["<h1>Validation report: modal model against the FE reference</h1>",
              f"<p>{len(pages)} scenes, both models, made in {wall:.0f} s. Each scene's page has the figures, "
              "the metric table, the runs and the scene file.</p>"]

@@ -39,6 +39,22 @@ MODELS = (REFERENCE, JUDGED) + registry.BESIDE        # run on every scene: the 
 
 
 def result_path(data: Path, scene: Scene, model: str) -> Path:
+    """Where a report keeps a model's result of a scene: <data>/<scene>.<model>.h5.
+
+    Parameters
+    ----------
+    data : pathlib.Path
+        The report's data folder.
+    scene : Scene
+        The scene.
+    model : str
+        The model's name (or an added result's).
+
+    Returns
+    -------
+    pathlib.Path
+        The result file's path.
+    """
     return data / f"{scene.name}.{model}.h5"
 
 
@@ -53,6 +69,17 @@ class ReportError(ValueError):
 
 @dataclass
 class Report:
+    """What a report build made: its index page and what went wrong.
+
+    Parameters
+    ----------
+    index : pathlib.Path
+        The index page.
+    failed : list of str
+        Titles of the scenes whose runs, comparison or page failed.
+    unexpected : tuple of str, optional
+        Titles of the hard cases whose outcome is not the one they declare.
+    """
     index: Path
     failed: list[str]           # titles of the scenes whose runs, comparison or page failed
     unexpected: tuple = ()      # titles of the hard cases whose outcome is not the one they declare
@@ -60,8 +87,7 @@ class Report:
 
 def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, force: bool = False,
           added: dict | None = None) -> Report:
-    """Run, compare and write; returns the index page and the scenes that failed. Scenes are all
-    validated before any run.
+    """Run, compare and write a report; every scene is validated before any run.
 
     Everything is made in a fresh folder beside ``out_dir``, which replaces the old report only
     once every page is written: a report never mixes new pages with stale ones. A scene whose
@@ -76,7 +102,41 @@ def build(scene_paths, out_dir="reports", jobs: int = 2, progress: bool = True, 
 
     ``added`` maps a name to a result file (say, one of ``beamval import``): each is shown on the
     page of the scene it was computed from, beside the models; one that matches none of the scenes
-    is refused (ResultError) before any run."""
+    is refused (ResultError) before any run.
+
+    Parameters
+    ----------
+    scene_paths : sequence of str
+        Scene files, or bundled scenes' names.
+    out_dir : path-like, optional
+        The report's folder.
+    jobs : int, optional
+        Worker processes for the runs and pages.
+    progress : bool, optional
+        Show progress bars.
+    force : bool, optional
+        Compare results that do not match their scene, with warnings, instead of refusing them.
+    added : dict or None, optional
+        A name to a result file, shown beside the models on its scene's page.
+
+    Returns
+    -------
+    Report
+        The index page, the scenes that failed and the hard cases with unexpected outcomes.
+
+    Raises
+    ------
+    SceneError
+        When a scene does not load.
+    FolderError
+        When ``out_dir`` holds anything but a report of beamval's.
+    ReportError
+        When the fresh folder beside ``out_dir`` cannot be made.
+    ResultWriteError
+        When the disk cannot take the report.
+    ResultError
+        When an added result matches none of the scenes.
+    """
     t0 = time.perf_counter()
     scenes = [load_scene(p) for p in scene_paths]
     extra = _added_results(scenes, added or {})
@@ -195,9 +255,26 @@ STUDY_SECTION = "study"     # what accuracy_study's value is tagged with, among 
 
 
 def accuracy_study(scene_path: str, out_dir: str) -> tuple[str, str]:
-    """A small mode study of the elasto-plastic single pendulum, judged against this report's own
-    FE run of it (no run beyond the report's), run in a worker beside the report's other runs and
-    pages: (STUDY_SECTION, the index's section: its Pareto chart and a link to its page)."""
+    """A small mode and basis study of a scene, judged against this report's own FE run of it.
+
+    It runs no reference beyond the report's, in a worker beside the report's other runs and
+    pages (the elasto-plastic single pendulum's); a study that fails is said in its section and
+    costs the report nothing else.
+
+    Parameters
+    ----------
+    scene_path : str
+        The scene.
+    out_dir : str
+        The report's folder (being built); the study goes to its study/ folder.
+
+    Returns
+    -------
+    tag : str
+        ``STUDY_SECTION``, which tells it from the pages among the workers' answers.
+    section : str
+        The index's section: the study in words, its Pareto chart and a link to its page.
+    """
     return STUDY_SECTION, _accuracy_study(load_scene(scene_path), Path(out_dir))
 
 
@@ -281,8 +358,30 @@ def _scene_summary(scene: Scene, data: Path, outcomes: dict, force: bool = False
 
 def write_scene_page(scene_path: str, out_dir: str, outcomes: dict, force: bool = False,
                      added=()) -> tuple[str, str]:
-    """One scene's page from its result files (runs in a worker process); a page that cannot be
-    made is replaced by one that says why. Returns (its file, the problem or "")."""
+    """Write one scene's page from its result files (in a worker process).
+
+    A page that cannot be made is replaced by one that says why.
+
+    Parameters
+    ----------
+    scene_path : str
+        The scene.
+    out_dir : str
+        The report's folder (being built); the results are in its data/ folder.
+    outcomes : dict
+        Each model's run outcome (``runs.parallel.Outcome``) by name.
+    force : bool, optional
+        Compare results that do not match the scene, instead of refusing them.
+    added : sequence of str, optional
+        Names of added results to compare beside the models.
+
+    Returns
+    -------
+    file : str
+        The page's file name.
+    problem : str
+        Why the page has no comparison or could not be written; empty where all went well.
+    """
     scene, out = load_scene(scene_path), Path(out_dir)
     page = _scene_summary(scene, out / "data", outcomes, force, added=added)   # its warnings are printed by build
     try:
