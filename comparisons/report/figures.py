@@ -84,9 +84,7 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
     for m in marks:
         if m <= t_end:
             ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
-    if invalid_from is not None and invalid_from < t_end:
-        ax.axvspan(invalid_from, t_end, color="tab:orange", alpha=0.15, lw=0, label="beyond a model's validity")
-        _scale_to_valid(ax, invalid_from, [(t_fe, x_fe), (t_modal, x_modal)])
+    _shade_beyond(ax, invalid_from, [(t_fe, x_fe), (t_modal, x_modal)])
     ax.set(xlabel=xlabel, ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
@@ -166,9 +164,7 @@ def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str =
     """
     fig, ax = _axes(2.2, right_axis=True)
     ax.plot(t, difference, color="tab:purple", lw=0.9)
-    if invalid_from is not None and len(t) and invalid_from < np.max(t):
-        ax.axvspan(invalid_from, np.max(t), color="tab:orange", alpha=0.15, lw=0)
-        _scale_to_valid(ax, invalid_from, [(t, difference)])
+    _shade_beyond(ax, invalid_from, [(t, difference)])
     ax.axhline(0.0, color="grey", lw=0.5)
     ax.set(xlabel=xlabel, ylabel=f"modal - FE ({unit})", title=f"discrepancy: {title}")
     ax.grid(alpha=0.3)
