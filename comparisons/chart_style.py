@@ -5,8 +5,8 @@ Imports nothing, so that the report and the studies share it without importing e
 """
 from __future__ import annotations
 
-FE_STYLE = dict(color="black", lw=1.2, label="FE reference")
-MODAL_STYLE = dict(color="tab:red", lw=1.0, ls="--", label="modal model")
+REFERENCE_STYLE = dict(color="black", lw=1.2)             # the reference's line, whichever model made it
+JUDGED_STYLE = dict(color="tab:red", lw=1.0, ls="--")     # the judged run's
 BESIDE_STYLE = dict(color="tab:blue", lw=0.8, ls=":")        # the rigid limit, an imported result
 LABELS = {
     "theta": ("chord angle", "rad"), "omega": ("angular velocity", "rad/s"),

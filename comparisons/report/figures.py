@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..chart_style import BESIDE_STYLE, FE_STYLE, MODAL_STYLE  # noqa: E402
-from ..registry import compared_pair  # noqa: E402
+from ..chart_style import BESIDE_STYLE, JUDGED_STYLE, REFERENCE_STYLE  # noqa: E402
+from ..registry import compared_pair, title as model_title  # noqa: E402
 
 JUDGED, REFERENCE = compared_pair()      # the model judged, and its reference
 
@@ -44,7 +44,7 @@ def _png(fig) -> bytes:
 
 
 def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)",
-            invalid_from: float | None = None, beside=()) -> bytes:
+            invalid_from: float | None = None, beside=(), names: tuple[str, str] | None = None) -> bytes:
     """Both models' series of one quantity on the same axes, with other results drawn thin beside them.
 
     Parameters
@@ -66,6 +66,9 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
         what comes before. None for no shading.
     beside : sequence of tuple, optional
         (label, t, x) of other results (the rigid limit, imported results).
+    names : (str, str), optional
+        The legend's names of the reference and of the judged run; the registry's compared
+        pair's titles if not given.
 
     Returns
     -------
@@ -76,10 +79,11 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
     colours = ("tab:blue", "tab:green", "tab:purple", "tab:brown")
     for k, (name, t, x) in enumerate(beside):
         ax.plot(t, x, **{**BESIDE_STYLE, "color": colours[k % len(colours)]}, label=name)
+    reference_name, judged_name = names or (model_title(REFERENCE), model_title(JUDGED))
     if x_fe is not None:
-        ax.plot(t_fe, x_fe, **FE_STYLE)
+        ax.plot(t_fe, x_fe, **REFERENCE_STYLE, label=reference_name)
     if x_modal is not None:
-        ax.plot(t_modal, x_modal, **MODAL_STYLE)
+        ax.plot(t_modal, x_modal, **JUDGED_STYLE, label=judged_name)
     t_end = max(np.max(t_fe) if x_fe is not None else 0.0, np.max(t_modal) if x_modal is not None else 0.0)
     for m in marks:
         if m <= t_end:
@@ -136,8 +140,8 @@ def _scale_to_valid(ax, until: float, curves) -> None:
 
 
 def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str = "t (s)",
-                invalid_from: float | None = None) -> bytes:
-    """The discrepancy modal - FE on the common grid, with a right axis in percent of the reference's peak.
+                invalid_from: float | None = None, names: tuple[str, str] | None = None) -> bytes:
+    """The discrepancy judged - reference on the common grid, with a right axis in percent of the reference's peak.
 
     Parameters
     ----------
@@ -156,6 +160,9 @@ def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str =
     invalid_from : float or None, optional
         Where a model left its validity (s); what follows is shaded and the y-axis fitted to
         what comes before. None for no shading.
+    names : (str, str), optional
+        The names of the reference and of the judged run, for the axis labels; the registry's
+        compared pair's if not given.
 
     Returns
     -------
@@ -166,11 +173,12 @@ def discrepancy(t, difference, title: str, unit: str, peak: float, xlabel: str =
     ax.plot(t, difference, color="tab:purple", lw=0.9)
     _shade_beyond(ax, invalid_from, [(t, difference)])
     ax.axhline(0.0, color="grey", lw=0.5)
-    ax.set(xlabel=xlabel, ylabel=f"modal - FE ({unit})", title=f"discrepancy: {title}")
+    reference_name, judged_name = names or (REFERENCE, JUDGED)
+    ax.set(xlabel=xlabel, ylabel=f"{judged_name} - {reference_name} ({unit})", title=f"discrepancy: {title}")
     ax.grid(alpha=0.3)
     if peak > 0:
         right = ax.secondary_yaxis("right", functions=(lambda v: 100 * v / peak, lambda p: p * peak / 100))
-        right.set_ylabel("% of FE peak")
+        right.set_ylabel(f"% of {reference_name} peak")
     return _png(fig)
 
 
@@ -180,8 +188,8 @@ def load_deflection(curves: dict, title: str, invalid_from: float | None = None)
     Parameters
     ----------
     curves : dict
-        A model's title ("FE reference", "modal model", ...) to (dx, dy, load factor, step
-        fraction), arrays over the steps (m, m, -, -).
+        A run's title to (dx, dy, load factor, step fraction), arrays over the steps (m, m, -, -):
+        the reference's first, drawn solid, then the judged run's.
     title : str
         The figure's title, for both axes.
     invalid_from : float or None, optional
@@ -194,10 +202,9 @@ def load_deflection(curves: dict, title: str, invalid_from: float | None = None)
         The figure as PNG (96 dpi).
     """
     fig, axes = _axes(2.8, ncols=2, sharey=True)
-    styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
     kept = {0: [], 1: [], "lam": []}
-    for name, (dx, dy, lam, s) in curves.items():
-        st = {**styles.get(name, {}), "label": name}
+    for style, (name, (dx, dy, lam, s)) in zip((REFERENCE_STYLE, JUDGED_STYLE), curves.items()):
+        st = {**style, "label": name}
         valid = np.ones(len(s), bool) if invalid_from is None else np.asarray(s) <= invalid_from
         for k, d in enumerate((dx, dy)):
             axes[k].plot(np.asarray(d)[valid], np.asarray(lam)[valid], marker=".", ms=3, **st)
@@ -237,7 +244,8 @@ def energy_balance(curves: dict, invalid_from: float | None = None) -> bytes:
     Parameters
     ----------
     curves : dict
-        A model's title to (t, residual) arrays (s, J).
+        A run's title to (t, residual) arrays (s, J): the reference's first, drawn solid, then the
+        judged run's.
     invalid_from : float or None, optional
         Where a model left its validity (s); what follows is shaded and the y-axis fitted to
         what comes before. None for no shading.
@@ -248,11 +256,8 @@ def energy_balance(curves: dict, invalid_from: float | None = None) -> bytes:
         The figure as PNG (96 dpi).
     """
     fig, ax = _axes(2.4)
-    styles = {"FE reference": FE_STYLE, "modal model": MODAL_STYLE}
-    for name, (t, r) in curves.items():
-        st = dict(styles.get(name, {}))
-        st["label"] = name
-        ax.plot(t, r, **st)
+    for style, (name, (t, r)) in zip((REFERENCE_STYLE, JUDGED_STYLE), curves.items()):
+        ax.plot(t, r, **style, label=name)
     _shade_beyond(ax, invalid_from, list(curves.values()))
     ax.axhline(0.0, color="grey", lw=0.5)
     ax.set(xlabel="t (s)", ylabel="J", title="energy balance residual E_total(t) - E_total(0)")

@@ -140,6 +140,10 @@ def _reference(c: ComparedResults) -> str:
     return model_title(c.names[REFERENCE_ROLE])
 
 
+def _names(c: ComparedResults) -> tuple[str, str]:
+    return _reference(c), _judged(c)
+
+
 def _both(c: ComparedResults) -> str:
     return f"{_judged(c)} and {_reference(c)}"
 
@@ -293,7 +297,7 @@ def _hub_frame_tips(c: ComparedResults) -> str:
             curves[name] = (r.t, -x * np.sin(th) + y * np.cos(th))
         out.append(html.image(figures.overlay(*curves[REFERENCE], *curves[JUDGED],
                                               f"tip deflection of {j.beam} in the hub frame", "m",
-                                              invalid_from=_invalid_from(c)), f"{j.beam}: tip in the hub frame"))
+                                              invalid_from=_invalid_from(c), names=_names(c)), f"{j.beam}: tip in the hub frame"))
     return "".join(out)
 
 
@@ -308,13 +312,14 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
             continue
         out.append(html.image(figures.overlay(c.reference.t, c.reference.series[col], c.judged.t, c.judged.series[col],
                                               title, unit, xlabel=axis, invalid_from=_invalid_from(c),
-                                              beside=_beside_curves(page, col) if page else ()),
+                                              beside=_beside_curves(page, col) if page else (), names=_names(c)),
                               f"{col}: {_both(c)}"))
         t, x_ref, x_mod, _ = on_common_grid(c.reference.t, c.reference.series[col], c.judged.t, c.judged.series[col])
         valid = x_ref if c.valid_until is None else x_ref[t <= c.valid_until]     # the metrics' peak too
         peak = float(np.max(np.abs(valid))) if len(valid) else 0.0
         out.append(html.image(figures.discrepancy(t, x_mod - x_ref, title, unit, peak, xlabel=axis,
-                                                  invalid_from=_invalid_from(c)),
+                                                  invalid_from=_invalid_from(c),
+                                                  names=(c.names[REFERENCE_ROLE], c.names[JUDGED_ROLE])),
                               f"{col}: discrepancy"))
     out.append(_hub_frame_tips(c))
     if n > 1 and not c.scene.analysis.static:
@@ -322,7 +327,7 @@ def _series_figures(c: ComparedResults, page: ScenePage | None = None) -> str:
         out.append(html.image(figures.overlay(
             c.reference.t, compare.outer_angular_acceleration(c.reference.t, c.reference.series), c.judged.t,
             compare.outer_angular_acceleration(c.judged.t, c.judged.series),
-            title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES, invalid_from=_invalid_from(c)),
+            title, unit, marks=compare.PAPER_FAST_CHANGE_TIMES, invalid_from=_invalid_from(c), names=_names(c)),
             f"alpha_{n}: {_both(c)}", "vertical lines: t = 0.6 s and 0.91 s, named by the paper"))
     return "".join(out)
 

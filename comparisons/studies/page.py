@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 
 from .. import html_pages as html  # noqa: E402
 from .. import registry  # noqa: E402
-from ..chart_style import FE_STYLE, MODAL_STYLE, label  # noqa: E402
+from ..chart_style import JUDGED_STYLE, REFERENCE_STYLE, label  # noqa: E402
 from ..metrics.compare import compare_scene  # noqa: E402
 from ..metrics.spans import valid_part, valid_until  # noqa: E402
 from ..runs.results import read_result  # noqa: E402
@@ -339,8 +339,8 @@ def figure_6(study: Study, results: dict) -> str:
         return ""
     fig, ax = plt.subplots(figsize=(7.0, 2.8), layout="constrained")
     ref = results["reference"]
-    ax.plot(ref.t, ref.series["w_mid_1"], **{**FE_STYLE, "label": "FE reference"})
-    for n, style in ((1, dict(color="tab:orange", lw=0.9, ls="-.")), (3, MODAL_STYLE)):
+    ax.plot(ref.t, ref.series["w_mid_1"], **REFERENCE_STYLE, label=registry.title(ref.model))
+    for n, style in ((1, dict(color="tab:orange", lw=0.9, ls="-.")), (3, JUDGED_STYLE)):
         r = results[n]
         ax.plot(r.t, r.series["w_mid_1"], **{**style, "label": f"modal, {n} transverse mode{'s' if n > 1 else ''}"})
     ax.set(xlabel="t (s)", ylabel="m", title="midspan deflection, 1 against 3 transverse modes (the paper's figure 6)")
