@@ -43,7 +43,6 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import Polynomial
-from scipy.linalg import solve_triangular
 
 from . import modes
 from .system import Clamp, Hinge, System
@@ -286,6 +285,10 @@ def enrichment(family: str, n_modes: int, static: tuple = (), local: int = 0) ->
 
 @lru_cache(maxsize=64)
 def _enrichment(family, n_modes, static, local):
+    # here, not at the top: a run on the paper's basis then imports nothing of scipy.linalg
+    # (0.2-0.3 s of every process; comparisons.runs.blas_preload says why that counts)
+    from scipy.linalg import solve_triangular
+
     pieces = local + 1 if local else 1
     breakpoints = np.concatenate([[0.0], _local_knots(local), [1.0]]) if local else np.array([0.0, 1.0])
     # twice the modes' own count, so that the orthogonality holds to round-off, not to the rule

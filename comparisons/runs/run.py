@@ -10,6 +10,7 @@ from tqdm import tqdm
 
 from .. import registry
 from ..scenes.reader import Scene, SceneError
+from .blas_preload import preload_cython_blas
 from .feasibility import refuse_if_too_big
 from .files import why_not_written, write_atomic
 from .results import ResultWriteError, check_writable, write_result
@@ -45,6 +46,7 @@ def run_model(scene: Scene, model: str, progress=None, snapshot_times=(), **over
     SceneError
         Naming the scene's file and ``<model>.<option>`` for an option the model refuses.
     """
+    preload_cython_blas()           # before numba's first kernel: it saves 0.2-0.3 s of start-up
     try:
         return registry.get(model).run(scene, overrides, progress, snapshot_times)
     except registry.OptionProblem as e:
@@ -73,6 +75,7 @@ def estimated(scene: Scene, model: str, **overrides):
     SceneError
         Naming the scene's file and ``<model>.<option>`` for an option the model refuses.
     """
+    preload_cython_blas()           # the estimate may time kernels: before numba's first
     try:
         return registry.get(model).estimate(scene, overrides)
     except registry.OptionProblem as e:
