@@ -36,7 +36,10 @@ _compiled_in = []
 def pytest_sessionstart(session):
     """Compile (or load) both models' kernels once, side by side, into the tests' cache before any
     test runs: every test, and every process a test starts, then loads them instead of compiling
-    them in turn (on two cores a cold compile of one model takes about 20 s)."""
+    them in turn (on two cores a cold compile of one model takes about 20 s). With pytest-xdist
+    this runs in the controlling process before it starts its workers, and not in them."""
+    if hasattr(session.config, "workerinput"):
+        return
     t0 = time.perf_counter()
     procs = [subprocess.Popen([sys.executable, "-c", _COMPILE, model, *COMPILE_SCENES])
              for model in ("modal", "fem")]

@@ -90,10 +90,15 @@ def test_a_signal_keeps_the_samples_computed_so_far(tmp_path, model, signum, dur
     assert full.ok
     n = len(partial.t)
     assert n < len(full.t)
-    np.testing.assert_array_equal(partial.t, full.t[:n])
+    # a stop between two output times ends the series with the last state computed (the FE
+    # reference's steps are finer than its samples): only the samples before it are the full run's
+    on_grid = n if partial.t[-1] == full.t[n - 1] else n - 1
+    if on_grid < n:
+        assert full.t[n - 2] < partial.t[-1] < full.t[n - 1]
+    np.testing.assert_array_equal(partial.t[:on_grid], full.t[:on_grid])
     for column, values in full.series.items():
         peak = np.max(np.abs(values))
-        assert np.max(np.abs(partial.series[column] - values[:n])) <= 1e-12 * peak, column
+        assert np.max(np.abs(partial.series[column][:on_grid] - values[:on_grid])) <= 1e-12 * peak, column
 
 
 def scene_interval(path) -> float:
