@@ -160,8 +160,8 @@ def _compile(scene_paths: list[str], model: str) -> float:
     write the same cache entry with the same code (numba renames each file into place), which
     is safe but wasted work on two cores: one process per model and kind of analysis compiles
     first (a static solve calls kernels of its own), the two models' dynamic compiles side by
-    side, and those runs start when their kernels are in the cache. With a warm cache this costs
-    about a second.
+    side, a model's statics once its dynamic kernels are cached, and those runs start when their
+    kernels are in the cache. With a warm cache this costs about a second.
     """
     _single_threaded_env()
     from ..scenes.reader import load_scene
@@ -312,9 +312,17 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, f
     groups: dict[tuple, set] = {}
     for t in tasks:
         groups.setdefault((t.model, static[t.scene_path]), set()).add(t.scene_path)
-    # the longest first; a static solve's kernels are a fraction of a model's
+    # the longest first; a static solve's kernels are a fraction of a model's, most of them its
+    # dynamic kernels: a model's second kind compiles once its first is cached (side by side, the
+    # two would compile those shared kernels twice: 10.5 s against 3.5 s for the modal statics)
     ordered = sorted(groups, key=lambda g: -compile_cost(g[0]) * (STATIC_COMPILE_SHARE if g[1] else 1.0))
-    compiles = {pool.submit(_compile, sorted(groups[g]), g[0]): g for g in ordered}
+    first, later = {}, {}
+    for g in ordered:
+        if g[0] in first:
+            later.setdefault(g[0], []).append(g)
+        else:
+            first[g[0]] = g
+    compiles = {pool.submit(_compile, sorted(groups[g]), g[0]): g for g in first.values()}
     futures = {}
     followers = {}
     bar.set_postfix_str("compiling the models' kernels (cached after the first run)")
@@ -331,6 +339,10 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, f
                 f.result()                 # a compile that fails is a bug: let it show
                 model, kind = compiles[f]
                 bar.set_postfix_str(f"{model} kernels ready{' (statics)' if kind else ''}", refresh=False)
+                for g in later.pop(model, []):
+                    h = pool.submit(_compile, sorted(groups[g]), model)
+                    compiles[h] = g
+                    pending.add(h)
                 for i in order:
                     if (tasks[i].model, static[tasks[i].scene_path]) == compiles[f]:
                         g = pool.submit(_run, tasks[i], queue)
