@@ -129,10 +129,13 @@ sys.exit(code)
 # what neither model's run uses: the report's and the studies' libraries, and scipy.optimize (0.3 to 1 s of
 # import that numba's own start-up, which imports scipy.linalg, does not need)
 NOT_FOR_A_RUN = ("matplotlib", "pyvista", "dask", "distributed", "scipy.optimize", "scipy.ndimage", "scipy.integrate")
+# numba's BLAS check wants these two, which a run loads without the rest of scipy.linalg
+# (comparisons.runs.blas_preload); a modal run on the paper's basis needs no more of it
+PRELOADED = ("scipy.linalg.cython_blas", "scipy.linalg.cython_lapack")
 
 
 @pytest.mark.parametrize("model, other", [("modal", ("fem_reference.dynamics", "fem_reference.xdmf", "skfem",
-                                                     "meshio", "scipy.sparse")),
+                                                     "meshio", "scipy.sparse", "scipy.linalg")),
                                           ("fem", ("modal_model.model", "modal_model.records"))])
 def test_a_run_imports_what_its_model_uses_and_no_more(tmp_path, model, other):
     """A process pays for every import: ``beamval run`` loads its own model, not the other one (the
@@ -144,5 +147,6 @@ def test_a_run_imports_what_its_model_uses_and_no_more(tmp_path, model, other):
                           capture_output=True, text=True, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr
     loaded = proc.stdout.split()
-    unwanted = [m for m in loaded if any(m == u or m.startswith(u + ".") for u in NOT_FOR_A_RUN + other)]
+    unwanted = [m for m in loaded if any(m == u or m.startswith(u + ".") for u in NOT_FOR_A_RUN + other)
+                and m not in PRELOADED]
     assert not unwanted, f"a {model} run imports {unwanted}"
