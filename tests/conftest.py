@@ -45,13 +45,16 @@ def pytest_sessionstart(session):
              for model in ("modal", "fem")]
     if any(p.wait() for p in procs):
         raise pytest.UsageError("compiling the models' kernels failed (see above)")
-    _compiled_in.append(time.perf_counter() - t0)
+    _compiled_in.extend([time.perf_counter() - t0, t0])
 
 
 def pytest_terminal_summary(terminalreporter):
+    # pytest's own figure starts after this compile: the whole run is said here too
     if _compiled_in:
-        terminalreporter.write_line(f"the models' kernels compiled or loaded in {_compiled_in[0]:.1f} s "
-                                    f"(cache {os.environ['NUMBA_CACHE_DIR']})")
+        compiled, started = _compiled_in
+        terminalreporter.write_line(f"the models' kernels compiled or loaded in {compiled:.1f} s "
+                                    f"(cache {os.environ['NUMBA_CACHE_DIR']}); "
+                                    f"{time.perf_counter() - started:.1f} s in all")
 
 
 def users_folder(tmp_path) -> Path:
