@@ -43,16 +43,16 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabel: str = "t (s)",
+def overlay(t_ref, x_ref, t_judged, x_judged, title: str, unit: str, marks=(), xlabel: str = "t (s)",
             invalid_from: float | None = None, beside=(), names: tuple[str, str] | None = None) -> bytes:
-    """Both models' series of one quantity on the same axes, with other results drawn thin beside them.
+    """The reference's and the judged run's series of one quantity, with other results thin beside them.
 
     Parameters
     ----------
-    t_fe, x_fe : array_like
-        The reference's times and series; x_fe None to leave it out.
-    t_modal, x_modal : array_like
-        The judged model's; x_modal None to leave it out.
+    t_ref, x_ref : array_like
+        The reference's times and series; x_ref None to leave it out.
+    t_judged, x_judged : array_like
+        The judged run's; x_judged None to leave it out.
     title : str
         The axes' title.
     unit : str
@@ -80,15 +80,15 @@ def overlay(t_fe, x_fe, t_modal, x_modal, title: str, unit: str, marks=(), xlabe
     for k, (name, t, x) in enumerate(beside):
         ax.plot(t, x, **{**BESIDE_STYLE, "color": colours[k % len(colours)]}, label=name)
     reference_name, judged_name = names or (model_title(REFERENCE), model_title(JUDGED))
-    if x_fe is not None:
-        ax.plot(t_fe, x_fe, **REFERENCE_STYLE, label=reference_name)
-    if x_modal is not None:
-        ax.plot(t_modal, x_modal, **JUDGED_STYLE, label=judged_name)
-    t_end = max(np.max(t_fe) if x_fe is not None else 0.0, np.max(t_modal) if x_modal is not None else 0.0)
+    if x_ref is not None:
+        ax.plot(t_ref, x_ref, **REFERENCE_STYLE, label=reference_name)
+    if x_judged is not None:
+        ax.plot(t_judged, x_judged, **JUDGED_STYLE, label=judged_name)
+    t_end = max(np.max(t_ref) if x_ref is not None else 0.0, np.max(t_judged) if x_judged is not None else 0.0)
     for m in marks:
         if m <= t_end:
             ax.axvline(m, color="tab:blue", lw=0.6, alpha=0.6)
-    _shade_beyond(ax, invalid_from, [(t_fe, x_fe), (t_modal, x_modal)])
+    _shade_beyond(ax, invalid_from, [(t_ref, x_ref), (t_judged, x_judged)])
     ax.set(xlabel=xlabel, ylabel=unit, title=title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
