@@ -5,16 +5,27 @@ import pytest
 
 from modal_model import Beam, Clamp, EndLoad, ModalOptions, Pin, RotationHistory, System
 from modal_model.equations import beam_mass_and_forces
+from modal_model.records import borrowed
+from numba import njit
 from modal_model.model import build
 
 from conftest import PAPER
 
 
-def mass_and_forces(level, p, theta=0.7, theta_dot=1.3, p_dot=None):
+@njit(cache=True)
+def _beam_mass_and_forces(data, b, t, theta, p, theta_dot, p_dot, hist, work, M, Q):
+    # with the arrays borrowed as the kernels pass them to one another, the call runs the
+    # integrator's own compiled code instead of compiling it again for arrays owned by Python
+    p_view, p_dot_view, M_view, Q_view = borrowed((p, p_dot, M, Q))
+    beam_mass_and_forces(data, b, t, theta, p_view, theta_dot, p_dot_view, hist, work, M_view, Q_view)
+
+
+def mass_and_forces(level, p, *, p_dot, theta=0.7, theta_dot=1.3):
     system = System(beams=(Beam(**PAPER),), joints=(Pin(0),), gravity=(0.3, -9.81))
     (data, hist, work, _), arrays, lay, _ = build(system, ModalOptions(stiffening=level, plasticity="none"))
     M, Q = np.zeros_like(arrays.work.Mi), np.zeros_like(arrays.work.Qi)
-    beam_mass_and_forces(data, 0, 0.0, theta, p, theta_dot, p_dot, hist, work, M, Q)
+    _beam_mass_and_forces(data, 0, 0.0, theta, np.ascontiguousarray(p), theta_dot, np.ascontiguousarray(p_dot),
+                          hist, work, M, Q)
     return M, Q
 
 

@@ -4,9 +4,9 @@ import pytest
 from scipy.special import ellipk
 
 from modal_model import Beam, Clamp, ModalOptions, Pin, RotationHistory, System, simulate
-from modal_model.equations import rhs
 from modal_model.model import build, initial_state
-from modal_model.outputs import commit
+# the entry points callers in Python use: the integrator's compiled tree, not a second one
+from modal_model.entry import commit, rhs
 
 from conftest import PAPER, dominant_frequency
 
