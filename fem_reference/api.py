@@ -212,7 +212,7 @@ class FEResult:
     snapshots : dict or None, optional
         Beam shapes at every output time when ``FEOptions.keep_snapshots``: node coordinates
         (m), node rotations (rad), plastic strains per section and fibre, cells, section
-        coordinates; None otherwise.
+        coordinates, and ``plastic``: whether any beam can yield; None otherwise.
     extra : dict, optional
         Further series: the external work ``W_ext`` (J) and the absolute gravitational
         potential ``V_grav_absolute`` (J).

@@ -355,6 +355,7 @@ def simulate(system: System, duration: float, output_interval: float, options: F
                       for _ in range(nb)],
             "section_x": model.sec_x.copy(),
             "element_beam": model.elem_beam.copy(),
+            "plastic": bool(np.any(model.elem_fibres)),
         }
     extra = {"W_ext": W_ext.copy(), "V_grav_absolute": V.copy()}
     conserving = conserves_energy(system, duration)

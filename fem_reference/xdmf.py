@@ -72,15 +72,17 @@ def xdmf_files(result, stem, stride: int = 1) -> dict[str, bytes]:
     with _InMemoryWriter(f"{stem}.xdmf") as writer:
         writer.write_points_cells(p0, [("line", cells)])
         frames = sorted(set(range(0, len(snaps["t"]), max(1, int(stride)))) | {len(snaps["t"]) - 1})
+        # an elastic system's plastic strains are zero throughout: its series leaves them out
+        # (three of a frame's five arrays, most of the time its files take to make)
+        plastic = snaps.get("plastic", True)
         for i in frames:
             t = snaps["t"][i]
             disp = np.zeros((nb * nn, 3))
             disp[:, :2] = points_t[i].reshape(-1, 2) - points_t[0].reshape(-1, 2)
-            writer.write_data(float(t),
-                              point_data={"displacement": disp, "beam": beam_id},
-                              cell_data={"eps_p_max": [snaps["eps_p_sections"][i].max(axis=1)],
-                                         "eps_p_top": [snaps["eps_p_top_fibre"][i].mean(axis=1)],
-                                         "eps_p_bot": [snaps["eps_p_bot_fibre"][i].mean(axis=1)]})
+            cell_data = {"eps_p_max": [snaps["eps_p_sections"][i].max(axis=1)],
+                         "eps_p_top": [snaps["eps_p_top_fibre"][i].mean(axis=1)],
+                         "eps_p_bot": [snaps["eps_p_bot_fibre"][i].mean(axis=1)]} if plastic else None
+            writer.write_data(float(t), point_data={"displacement": disp, "beam": beam_id}, cell_data=cell_data)
         return writer.files()
 
 
@@ -88,9 +90,9 @@ def write_xdmf(result, folder, stem, stride: int = 1):
     """Write a result's snapshots as an XDMF time series, folder/stem.xdmf and stem.h5.
 
     One line mesh of all beams' nodes, with point data 'displacement' (m, from the first
-    snapshot) and 'beam' (its index), and cell data per element: max |eps_p| over its
-    sections, and the plastic strain of the outermost bottom and top fibres averaged over the
-    element's sections. A write that fails (OSError) removes both files.
+    snapshot) and 'beam' (its index), and, where a beam can yield, cell data per element: max
+    |eps_p| over its sections, and the plastic strain of the outermost bottom and top fibres
+    averaged over the element's sections. A write that fails (OSError) removes both files.
 
     Parameters
     ----------

@@ -250,6 +250,21 @@ def test_xdmf_roundtrip(tmp_path):
         disp = pd["displacement"][:, :2]
         final = res.snapshots["points"][-1].reshape(-1, 2)
         assert np.allclose(points[:, :2] + disp, final)
+        assert set(cd) == {"eps_p_max", "eps_p_top", "eps_p_bot"}
+        eps_max = np.concatenate(cd["eps_p_max"])
+        assert np.array_equal(eps_max, res.snapshots["eps_p_sections"][-1].max(axis=1))
+
+
+def test_xdmf_of_an_elastic_system_carries_no_plastic_strains(tmp_path):
+    """An elastic scene pays nothing for plasticity: its series has no all-zero strain fields."""
+    import meshio
+    res = simulate(System([Beam(**STEEL)], [Pin(0)]), 0.05, 1e-2, FEOptions(elements_per_beam=6))
+    path = write_xdmf(res, tmp_path / "out", "pend")
+    with meshio.xdmf.TimeSeriesReader(str(path)) as reader:
+        reader.read_points_cells()
+        t, pd, cd = reader.read_data(reader.num_steps - 1)
+    assert set(pd) == {"displacement", "beam"} and not cd
+    assert not np.any(res.snapshots["eps_p_sections"])
 
 
 def test_mass_matrix_matches_scikit_fem_assembly_of_the_straight_beam():
