@@ -90,9 +90,10 @@ def write_xdmf(result, folder, stem, stride: int = 1):
     """Write a result's snapshots as an XDMF time series, folder/stem.xdmf and stem.h5.
 
     One line mesh of all beams' nodes, with point data 'displacement' (m, from the first
-    snapshot) and 'beam' (its index), and, where a beam can yield, cell data per element: max
-    |eps_p| over its sections, and the plastic strain of the outermost bottom and top fibres
-    averaged over the element's sections. A write that fails (OSError) removes both files.
+    snapshot) and 'beam' (its index), and, where a beam can yield, cell data per element: the
+    largest absolute plastic strain over its sections, and the plastic strain of the outermost
+    bottom and top fibres averaged over the element's sections. A write that fails (OSError)
+    removes both files.
 
     Parameters
     ----------
