@@ -4,7 +4,9 @@ numba compiles a kernel once per type of its arguments. Inside the integrator th
 each other borrowed arrays (``records.borrowed``); an array from Python is an owned one, and a
 kernel called with it would be compiled a second time, with every kernel below it. These
 wrappers borrow their arrays first, so that the one compiled tree serves the integrator, the
-initial commit, the statics and Radau alike.
+initial commit, the statics and Radau alike. (For the same reason the kernels pass their flags
+to one another as ``np.bool_(True)``, a run-time value: a literal True and a literal False are
+two argument types to numba, and would compile the kernel they go to twice.)
 """
 import numpy as np
 from numba import njit
@@ -25,6 +27,13 @@ def commit(t, y, ctx):
     """``outputs.commit`` for an array owned by the caller."""
     (y_view,) = borrowed((y,))
     outputs.commit(t, y_view, ctx)
+
+
+@njit(cache=True)
+def reduced_system(d, t, q, v, hist, w):
+    """``equations.reduced_system`` for coordinates and rates owned by the caller (the statics)."""
+    q_view, v_view = borrowed((q, v))
+    equations.reduced_system(d, t, q_view, v_view, hist, w)
 
 
 @njit(cache=True)

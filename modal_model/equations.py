@@ -18,7 +18,7 @@ from .linalg import cholesky_solve, zero_matrix, zero_vector
 
 
 @njit(cache=True)
-def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, with_deformation_forces=True):
+def beam_mass_and_forces(d, b, t, theta, p, theta_dot, p_dot, hist, w, M, Q, with_deformation_forces):
     """M and Q of beam b; without deformation forces (elastic, plastic, end loads) Q holds only the
     inertial and gravity terms, which is all the kinetic energy needs of it."""
     bd = d.beams
@@ -61,7 +61,7 @@ def reduced_system(d, t, qm, vm, hist, w):
     zero_matrix(Mred)
     zero_vector(Qred)
     for b in range(d.order.shape[0]):
-        beam_mass_and_forces(d, b, t, theta[b], p[b], theta_dot[b], p_dot[b], hist, w, Mi, Qi)
+        beam_mass_and_forces(d, b, t, theta[b], p[b], theta_dot[b], p_dot[b], hist, w, Mi, Qi, np.bool_(True))
         for i in range(nf):                   # gamma: the origin's and the angle's, never the modes'
             Qi[i] -= Mi[i, 0] * gam[b, 0] + Mi[i, 1] * gam[b, 1] + Mi[i, 2] * gam[b, 2]
         ns, rows, columns = n_selected[b], selected_rows[b], selected_columns[b]

@@ -68,10 +68,10 @@ def commit(t, y, ctx):
     solve_state(d, t, y, hist, w)          # usually the step's last stage, already solved
     for b in range(d.order.shape[0]):
         if bd.plastic[b]:
-            work, _, _ = plasticity.grid_state(bd, b, w.p[b], hist.eps_p[b], w.cell_buf, True)
+            work, _, _ = plasticity.grid_state(bd, b, w.p[b], hist.eps_p[b], w.cell_buf, np.bool_(True))
             hist.plastic_work[0] += work
             for k in range(bd.n_probes[b]):
-                plasticity.probe_section(bd, b, k, w.p[b], hist.probe_eps_p[b], True, w.probe_buf)
+                plasticity.probe_section(bd, b, k, w.p[b], hist.probe_eps_p[b], np.bool_(True), w.probe_buf)
     nd = d.n_dyn
     N = w.qm.shape[0]
     for r in range(N - nd):
@@ -115,7 +115,7 @@ def sample(t, y, ctx, row):
             foreshortened_point(d.level, x, bd.probe_phi1[b, k], bd.probe_phi2[b, k], bd.probe_H[b, k], p, v, rho, rho_p)
             row[col] = ((rho[0] - rho_r[0]) * (-c2) + (rho[1] - rho_r[1]) * c1) / chord
             if bd.plastic[b]:
-                row[col + 1] = plasticity.probe_section(bd, b, k, p, hist.probe_eps_p[b], False, probe_buf)
+                row[col + 1] = plasticity.probe_section(bd, b, k, p, hist.probe_eps_p[b], np.bool_(False), probe_buf)
                 row[col + 2] = probe_buf[bd.n_layers[b]]
                 row[col + 3] = probe_buf[bd.n_layers[b] + 1]
             else:
@@ -131,7 +131,7 @@ def sample(t, y, ctx, row):
         row[col] = w.r0[b, 0] + c * rho[0] - s * rho[1]
         row[col + 1] = w.r0[b, 1] + s * rho[0] + c * rho[1]
         col += 2
-        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, Mi, Qi, False)
+        beam_mass_and_forces(d, b, t, th, p, thd, v, hist, w, Mi, Qi, np.bool_(False))
         nf = Mi.shape[0]
         T, tau = T_all[b], tau_all[b]
         for i in range(nf):
@@ -150,7 +150,7 @@ def sample(t, y, ctx, row):
                 e_grav += stiffening.gravity_potential_correction(bd, b, d.gravity, th, p)
         e_el += elasticity.energy(bd, b, p)
         if bd.plastic[b]:
-            work, p_fp, stored = plasticity.grid_state(bd, b, p, hist.eps_p[b], w.cell_buf, False)
+            work, p_fp, stored = plasticity.grid_state(bd, b, p, hist.eps_p[b], w.cell_buf, np.bool_(False))
             e_pl += work
             e_el += stored - p_fp
         if d.n_loads > 0:

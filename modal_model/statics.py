@@ -17,10 +17,9 @@ import time
 import numpy as np
 
 from . import pacing
-from .equations import reduced_system
 from .model import ModalResult, basis_metadata, build, column_names, initial_state
 from .options import ModalOptions
-from .entry import commit, sample
+from .entry import commit, reduced_system, sample
 from .outputs import row_width
 from .stiffening import FIRST_ORDER
 from .system import System

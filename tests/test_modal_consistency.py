@@ -17,7 +17,7 @@ def _beam_mass_and_forces(data, b, t, theta, p, theta_dot, p_dot, hist, work, M,
     # with the arrays borrowed as the kernels pass them to one another, the call runs the
     # integrator's own compiled code instead of compiling it again for arrays owned by Python
     p_view, p_dot_view, M_view, Q_view = borrowed((p, p_dot, M, Q))
-    beam_mass_and_forces(data, b, t, theta, p_view, theta_dot, p_dot_view, hist, work, M_view, Q_view)
+    beam_mass_and_forces(data, b, t, theta, p_view, theta_dot, p_dot_view, hist, work, M_view, Q_view, np.bool_(True))
 
 
 def mass_and_forces(level, p, *, p_dot, theta=0.7, theta_dot=1.3):
