@@ -3,7 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 py=${PYTHON:-.venv/bin/python}
-"$py" -m pytest -m slow -q -s
+# in this process (-n 0): the slow studies print their figures, which pytest-xdist's workers would not show
+"$py" -m pytest -m slow -q -s -n 0
 "$py" -m comparisons.cli bench --model modal --json results/bench_modal.json
 "$py" -m comparisons.cli bench --model fem --json results/bench_fem.json
 "$py" benchmarks/bench_start.py
