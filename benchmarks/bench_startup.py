@@ -26,7 +26,8 @@ the floor beneath every figure: the whole process of a bare Python, of one impor
 and h5py, and of one that then calls a single trivial cached kernel (numba's own start-up: its
 compiler's registries, which import ``scipy.linalg`` for BLAS, and the cache's loading), the same
 with scipy's Cython BLAS loaded first as every run loads it (``comparisons.runs.blas_preload``),
-which no design that keeps numba can go under; then the same whole-process figure for ``beamval compare SCENE`` (both models, two worker
+and that with scikit-fem imported too (the FE reference's floor), which no design that keeps
+numba (and for the FE reference scikit-fem) can go under; then the same whole-process figure for ``beamval compare SCENE`` (both models, two worker
 processes) and for one study point, ``beamval study SCENE --sweep modal.transverse_modes=3
 --reference FE.h5 --no-store``, judged against the FE run of the scene at its own resolution
 (the default study would first run the FE reference at reference resolution and once refined,
@@ -173,6 +174,16 @@ FLOOR = {
                                          "def one_more(x):\n"
                                          "    return x + 1.0\n"
                                          "one_more(1.0)\n",
+    # and what an FE run pays before any FE work: scikit-fem, which the reference is built on,
+    # imports scipy.sparse and scipy.sparse.csgraph (and through it scipy.linalg)
+    "the same, scikit-fem imported": "import numpy, numba, h5py\n"
+                                     "from comparisons.runs.blas_preload import preload_cython_blas\n"
+                                     "preload_cython_blas()\n"
+                                     "import skfem\n"
+                                     "@numba.njit(cache=True)\n"
+                                     "def one_more(x):\n"
+                                     "    return x + 1.0\n"
+                                     "one_more(1.0)\n",
 }
 
 
