@@ -128,7 +128,8 @@ sys.exit(code)
 """
 # what neither model's run uses: the report's and the studies' libraries, and scipy.optimize (0.3 to 1 s of
 # import that numba's own start-up, which imports scipy.linalg, does not need)
-NOT_FOR_A_RUN = ("matplotlib", "pyvista", "dask", "distributed", "scipy.optimize", "scipy.ndimage", "scipy.integrate")
+NOT_FOR_A_RUN = ("matplotlib", "pyvista", "dask", "distributed", "scipy.optimize", "scipy.ndimage", "scipy.integrate",
+                 "tqdm")                # a quiet run draws no progress bar
 # numba's BLAS check wants these two, which a run loads without the rest of scipy.linalg
 # (comparisons.runs.blas_preload); a modal run on the paper's basis needs no more of it
 PRELOADED = ("scipy.linalg.cython_blas", "scipy.linalg.cython_lapack")

@@ -6,8 +6,6 @@ import signal
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
 from .. import registry
 from ..scenes.reader import Scene, SceneError
 from .blas_preload import preload_cython_blas
@@ -291,14 +289,18 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides, 
     estimate = estimate or estimated(scene, model, **overrides)
     if estimate is not None and progress:
         print(f"{scene.name} [{model}]: {estimate.describe()}", file=sys.stderr, flush=True)
-    bar = tqdm(total=scene.duration, desc=f"{scene.name} [{model}]", unit="sim s", disable=not progress,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
+    bar = None
+    if progress:
+        from tqdm import tqdm           # here: a quiet run imports no progress bar (30 ms of its start)
+        bar = tqdm(total=scene.duration, desc=f"{scene.name} [{model}]", unit="sim s",
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
     stop_asked = False
 
     def report(t, t_end):
         nonlocal stop_asked
-        bar.n = min(t, t_end)
-        bar.refresh()
+        if bar is not None:
+            bar.n = min(t, t_end)
+            bar.refresh()
         if on_progress is not None:
             on_progress(t, t_end)
         if caught.received is not None:
@@ -308,7 +310,8 @@ def _run_and_write(scene, model, out, progress, on_progress, caught, overrides, 
     try:
         result = run_model(scene, model, progress=report, snapshot_times=scene.picture_times, **overrides)
     finally:
-        bar.close()
+        if bar is not None:
+            bar.close()
     if stop_asked and result.t_fail is not None and result.status.startswith("stopped at t ="):
         # a static solve's t is its step fraction, not a time
         where = "(step fraction)" if scene.analysis.static else "s"
