@@ -30,7 +30,7 @@ if sys.argv[1] == "modal":            # Radau calls the right-hand side from Pyt
     scene = load_scene("paper_single_elastic")
     run_model(replace(scene, duration=2 * scene.output_interval, picture_times=()), "modal", integrator="radau")
 """
-_compiled_in = []
+_compile_took: dict[str, float] = {}      # the session's start and its compile's seconds
 
 
 def pytest_sessionstart(session):
@@ -45,16 +45,15 @@ def pytest_sessionstart(session):
              for model in ("modal", "fem")]
     if any(p.wait() for p in procs):
         raise pytest.UsageError("compiling the models' kernels failed (see above)")
-    _compiled_in.extend([time.perf_counter() - t0, t0])
+    _compile_took.update(started=t0, seconds=time.perf_counter() - t0)
 
 
 def pytest_terminal_summary(terminalreporter):
     # pytest's own figure starts after this compile: the whole run is said here too
-    if _compiled_in:
-        compiled, started = _compiled_in
-        terminalreporter.write_line(f"the models' kernels compiled or loaded in {compiled:.1f} s "
+    if _compile_took:
+        terminalreporter.write_line(f"the models' kernels compiled or loaded in {_compile_took['seconds']:.1f} s "
                                     f"(cache {os.environ['NUMBA_CACHE_DIR']}); "
-                                    f"{time.perf_counter() - started:.1f} s in all")
+                                    f"{time.perf_counter() - _compile_took['started']:.1f} s in all")
 
 
 def users_folder(tmp_path) -> Path:

@@ -69,12 +69,13 @@ def preload_cython_blas() -> bool:
     """
     if all(name in sys.modules for name in MODULES):
         return True
-    if "scipy.linalg" in sys.modules:
+    if PACKAGE in sys.modules:
         return False        # then numba's own import of them costs nothing
-    spec = importlib.util.find_spec("scipy")
+    parent, _, leaf = PACKAGE.partition(".")
+    spec = importlib.util.find_spec(parent)
     if spec is None or not spec.submodule_search_locations:
         return False
-    folder = Path(next(iter(spec.submodule_search_locations))) / "linalg"
+    folder = Path(next(iter(spec.submodule_search_locations))) / leaf
     paths = {name: _extension_path(folder, name.rsplit(".", 1)[1]) for name in MODULES}
     if any(path is None for path in paths.values()):
         return False

@@ -314,7 +314,7 @@ def _schedule(pool, queue, tasks, order, durations, costs, weight, after, bar, f
         groups.setdefault((t.model, static[t.scene_path]), set()).add(t.scene_path)
     # the longest first; a static solve's kernels are a fraction of a model's, most of them its
     # dynamic kernels: a model's second kind compiles once its first is cached (side by side, the
-    # two would compile those shared kernels twice: 10.5 s against 3.5 s for the modal statics)
+    # two would compile those shared kernels twice: 10.5 s against 4.0 s for the modal statics)
     ordered = sorted(groups, key=lambda g: -compile_cost(g[0]) * (STATIC_COMPILE_SHARE if g[1] else 1.0))
     first, later = {}, {}
     for g in ordered:
